@@ -34,7 +34,9 @@ from ._core import (
     contacts,
     contacts_over_motion,
     display_name,
+    Renderer,
     render,
+    render_svg,
     write_png,
 )
 from .scenes import SAMPLE_COCKPIT, arms_crossed_pose, seated_pose
@@ -49,6 +51,8 @@ __all__ = [
     "Contacts",
     "display_name",
     "render",
+    "render_svg",
+    "Renderer",
     "write_png",
     "Environment",
     "Motion",

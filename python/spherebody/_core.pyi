@@ -238,20 +238,69 @@ class Camera:
         fov_deg: float | None = None,
         ortho_height_m: float | None = None,
     ) -> Camera: ...
+    @staticmethod
+    def from_matrices(
+        k: _Array,
+        r: Sequence[Sequence[float]],
+        t: Sequence[float],
+        *,
+        width: int,
+        height: int,
+        ortho_scale: float | None = None,
+    ) -> Camera: ...
+    def project(self, points: _Array) -> npt.NDArray[np.float64]: ...
+    @property
+    def perspective(self) -> bool: ...
     @property
     def width(self) -> int: ...
     @property
     def height(self) -> int: ...
 
+_Scene = State | Sequence[State] | _Array
+
 def render(
-    spheres: State | _Array,
+    scene: _Scene,
     camera: Camera,
     *,
-    mode: str = "exact",
+    mode: str = "antialiased",
     colors: _Array | None = None,
+    highlight: dict[str | int, Sequence[float]] | None = None,
+    environment: Environment | None = None,
+    parts: Sequence[int] | None = None,
     background: Sequence[float] = (0.0, 0.0, 0.0),
     near_far: Sequence[float] = (1.0, 0.35),
+    out: npt.NDArray[np.uint8] | None = None,
 ) -> npt.NDArray[np.uint8]: ...
+def render_svg(
+    scene: _Scene,
+    camera: Camera,
+    *,
+    mode: str = "outline",
+    colors: _Array | None = None,
+    highlight: dict[str | int, Sequence[float]] | None = None,
+    environment: Environment | None = None,
+    parts: Sequence[int] | None = None,
+    background: Sequence[float] = (1.0, 1.0, 1.0),
+    near_far: Sequence[float] = (1.0, 0.35),
+) -> str: ...
+
+class Renderer:
+    def __init__(self) -> None: ...
+    def render(
+        self,
+        scene: _Scene,
+        camera: Camera,
+        *,
+        mode: str = "antialiased",
+        colors: _Array | None = None,
+        highlight: dict[str | int, Sequence[float]] | None = None,
+        environment: Environment | None = None,
+        parts: Sequence[int] | None = None,
+        background: Sequence[float] = (0.0, 0.0, 0.0),
+        near_far: Sequence[float] = (1.0, 0.35),
+        out: npt.NDArray[np.uint8] | None = None,
+    ) -> npt.NDArray[np.uint8]: ...
+
 def write_png(image: npt.NDArray[np.uint8], path: _Path | None = None) -> bytes | None: ...
 def contacts(
     state: State,

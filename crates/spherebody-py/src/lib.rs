@@ -9,6 +9,7 @@ mod errors;
 mod motion;
 mod pose;
 mod raster;
+mod render;
 mod rotation;
 mod state;
 
@@ -24,7 +25,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<collide::PyEnvironment>()?;
     m.add_class::<motion::PyMotion>()?;
     m.add_class::<raster::PyCamera>()?;
-    m.add_function(wrap_pyfunction!(raster::render, m)?)?;
+    m.add_function(wrap_pyfunction!(render::render, m)?)?;
+    m.add_function(wrap_pyfunction!(render::render_svg, m)?)?;
+    m.add_class::<render::PyRenderer>()?;
     m.add_function(wrap_pyfunction!(raster::write_png, m)?)?;
     m.add_class::<collide::PyContacts>()?;
     m.add_class::<collide::PyMotionContacts>()?;

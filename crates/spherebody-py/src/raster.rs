@@ -1,13 +1,11 @@
-//! Display for Python: `Camera`, `render(...)` → (H, W, 4) uint8, `write_png`.
+//! Cameras and PNG output for Python (drawing itself is in render.rs).
 
 use crate::convert::{array, f64_data};
 use crate::errors::{arg_err, IntoPy};
-use crate::state::PyState;
 use numpy::{AllowTypeChange, PyArrayLikeDyn, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use spherebody_core::io::png_out::{encode_png, save_png};
-use spherebody_core::raster::camera::Camera;
-use spherebody_core::raster::{render as render_core, Mode, Style};
+use spherebody_core::raster::camera::{Camera, Projection};
 use std::path::PathBuf;
 
 #[pyclass(name = "Camera", module = "spherebody._core", frozen)]
@@ -31,6 +29,47 @@ impl PyCamera {
         Ok(PyCamera { camera })
     }
 
+    /// From a calibration: intrinsics `K` (3×3, or fx, fy, cx, cy), extrinsics `R` (3×3
+    /// camera_from_world rotation, camera x right, y down, z forward) and `t`; or
+    /// orthographic with `ortho_scale` pixels per metre (then K gives only cx, cy).
+    #[staticmethod]
+    #[pyo3(signature = (k, r, t, *, width, height, ortho_scale = None))]
+    fn from_matrices<'py>(k: PyArrayLikeDyn<'py, f64, AllowTypeChange>, r: [[f64; 3]; 3], t: [f64; 3], width: usize, height: usize, ortho_scale: Option<f64>) -> PyResult<Self> {
+        let want: &[Option<usize>] = if k.shape().len() == 2 { &[Some(3), Some(3)] } else { &[Some(4)] };
+        let (kd, shape) = f64_data(&k, "k", want)?;
+        let intr = if shape.len() == 2 { [kd[0], kd[4], kd[2], kd[5]] } else { [kd[0], kd[1], kd[2], kd[3]] };
+        Ok(PyCamera { camera: Camera::from_matrices(width, height, intr, r, t, ortho_scale).py_err()? })
+    }
+
+    /// Pixel coordinates (N, 2) of world points (N, 3); NaN behind a perspective camera.
+    fn project<'py>(&self, py: Python<'py>, points: PyArrayLikeDyn<'py, f64, AllowTypeChange>) -> PyResult<Bound<'py, PyAny>> {
+        let (d, shape) = f64_data(&points, "points", &[None, Some(3)])?;
+        let cam = self.camera;
+        let out: Vec<f64> = d
+            .chunks_exact(3)
+            .flat_map(|p| {
+                let c = cam.camera_from_world.transform_point3(glam::DVec3::new(p[0], p[1], p[2]));
+                let behind = matches!(cam.projection, Projection::Perspective { .. }) && c.z <= 0.0;
+                let q = if behind { glam::DVec2::NAN } else { cam.project(c) };
+                [q.x, q.y]
+            })
+            .collect();
+        array(py, out, &[shape[0], 2])
+    }
+
+    #[getter]
+    fn perspective(&self) -> bool {
+        matches!(self.camera.projection, Projection::Perspective { .. })
+    }
+
+    fn __repr__(&self) -> String {
+        let kind = match self.camera.projection {
+            Projection::Perspective { fx, .. } => format!("perspective fx={fx:.1}"),
+            Projection::Orthographic { scale } => format!("orthographic {scale:.1} px/m"),
+        };
+        format!("Camera({}x{}, {kind})", self.camera.width, self.camera.height)
+    }
+
     #[getter]
     fn width(&self) -> usize {
         self.camera.width
@@ -39,41 +78,6 @@ impl PyCamera {
     fn height(&self) -> usize {
         self.camera.height
     }
-}
-
-/// Draws spheres (a `State`, or an (K, 4) array of world centres and radii) in `mode`:
-/// "circles", "disks" (the seed's constant depth), "exact" (per-pixel depth), "antialiased"
-/// (exact coverage; orthographic), "shaded". Returns (height, width, 4) uint8 RGBA.
-#[pyfunction]
-#[pyo3(signature = (spheres, camera, *, mode = "exact", colors = None, background = [0.0, 0.0, 0.0], near_far = [1.0, 0.35]))]
-pub fn render<'py>(
-    py: Python<'py>,
-    spheres: &Bound<'py, PyAny>,
-    camera: PyRef<'py, PyCamera>,
-    mode: &str,
-    colors: Option<PyArrayLikeDyn<'py, f64, AllowTypeChange>>,
-    background: [f64; 3],
-    near_far: [f64; 2],
-) -> PyResult<Bound<'py, PyAny>> {
-    let mode = Mode::parse(mode).py_err()?;
-    let world: Vec<[f64; 4]> = if let Ok(state) = spheres.cast::<PyState>() {
-        state.borrow().core().spheres.clone()
-    } else {
-        let a: PyArrayLikeDyn<'py, f64, AllowTypeChange> = spheres.extract().map_err(|_| arg_err("spheres: expected a State or an (K, 4) array"))?;
-        let (d, _) = f64_data(&a, "spheres", &[None, Some(4)])?;
-        d.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]).collect()
-    };
-    let colors = match colors {
-        None => None,
-        Some(c) => {
-            let (d, _) = f64_data(&c, "colors", &[Some(world.len()), Some(3)])?;
-            Some(d.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect())
-        }
-    };
-    let style = Style { background, near_far, colors };
-    let cam = camera.camera;
-    let img = py.detach(|| render_core(&cam, &world, mode, &style)).py_err()?;
-    array(py, img, &[cam.height, cam.width, 4])
 }
 
 /// Writes an (H, W, 4) uint8 image as PNG (fast encoder), atomically; returns the bytes

@@ -3,7 +3,7 @@
 //! point (x, y, z) in it lands on pixel (fx·x/z + cx, fy·y/z + cy), pixel centres at +0.5.
 
 use crate::error::{Error, Result};
-use glam::{DAffine3, DMat3, DVec3};
+use glam::{DAffine3, DMat3, DVec2, DVec3};
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Projection {
@@ -49,5 +49,39 @@ impl Camera {
             _ => return Err(Error::value("camera: give a field of view in (0, π) or an orthographic height > 0, not both")),
         };
         Ok(Camera { width, height, camera_from_world, projection, cx: 0.5 * width as f64, cy: 0.5 * height as f64 })
+    }
+
+    /// From intrinsics (focal lengths and principal point, pixels) and extrinsics (the
+    /// rotation rows and translation of camera_from_world): the form a calibration gives.
+    /// `fx = fy = 0` with `ortho_scale` set makes an orthographic camera (pixels per metre).
+    pub fn from_matrices(width: usize, height: usize, intrinsics: [f64; 4], rotation: [[f64; 3]; 3], translation: [f64; 3], ortho_scale: Option<f64>) -> Result<Camera> {
+        if width == 0 || height == 0 || width > 16384 || height > 16384 {
+            return Err(Error::value(format!("image size {width}×{height}: expected 1 to 16384 pixels each way")));
+        }
+        let r = DMat3::from_cols_array_2d(&rotation).transpose();
+        let orthonormal = (r * r.transpose() - DMat3::IDENTITY).to_cols_array().iter().all(|v| v.abs() < 1e-6) && (r.determinant() - 1.0).abs() < 1e-6;
+        if !orthonormal {
+            return Err(Error::value("camera rotation: expected a proper rotation matrix (orthonormal rows, determinant 1)"));
+        }
+        let [fx, fy, cx, cy] = intrinsics;
+        if !intrinsics.iter().chain(translation.iter()).all(|v| v.is_finite()) {
+            return Err(Error::value("camera: intrinsics and translation must be finite"));
+        }
+        let projection = match ortho_scale {
+            Some(s) if s.is_finite() && s > 0.0 => Projection::Orthographic { scale: s },
+            Some(s) => return Err(Error::value(format!("camera: orthographic scale {s}: expected > 0 pixels per metre"))),
+            None if fx > 0.0 && fy > 0.0 => Projection::Perspective { fx, fy },
+            None => return Err(Error::value(format!("camera: focal lengths ({fx}, {fy}): expected > 0 pixels"))),
+        };
+        Ok(Camera { width, height, camera_from_world: DAffine3 { matrix3: r, translation: DVec3::from_array(translation) }, projection, cx, cy })
+    }
+
+    /// Pixel position of a camera-frame point.
+    #[inline]
+    pub fn project(&self, p: DVec3) -> DVec2 {
+        match self.projection {
+            Projection::Orthographic { scale } => DVec2::new(p.x * scale + self.cx, p.y * scale + self.cy),
+            Projection::Perspective { fx, fy } => DVec2::new(fx * p.x / p.z + self.cx, fy * p.y / p.z + self.cy),
+        }
     }
 }

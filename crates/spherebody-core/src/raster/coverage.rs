@@ -2,11 +2,38 @@
 //! seed's Fig. 3: "the pixel area covered at each disk boundary"), in closed form from the
 //! primitive of √(R² − u²) — no supersampling, no `clamp(r − d + 0.5)` shortcut.
 
+/// arcsin on [−1, 1], correct to about 1e-15: a minimax-free Taylor form on |t| ≤ ½ and the
+/// half-angle identity asin t = π/2 − 2 asin √((1 − t)/2) above. Written out (not libm) so
+/// that every machine draws the same bytes.
+pub fn asin(t: f64) -> f64 {
+    let a = t.abs().min(1.0);
+    let small = |x: f64| {
+        let x2 = x * x;
+        x * ASIN_SERIES.iter().rev().fold(0.0, |acc, c| acc * x2 + c)
+    };
+    let r = if a <= 0.5 { small(a) } else { std::f64::consts::FRAC_PI_2 - 2.0 * small(((1.0 - a) * 0.5).sqrt()) };
+    r.copysign(t)
+}
+
+/// Taylor coefficients of asin x / x in x²: (2n)! / (4ⁿ (n!)² (2n + 1)); 23 terms reach
+/// 1e-16 on |x| ≤ ½.
+const ASIN_SERIES: [f64; 23] = {
+    let mut c = [0.0; 23];
+    let mut term = 1.0;
+    let mut n = 0;
+    while n < 23 {
+        c[n] = term / (2 * n + 1) as f64;
+        term *= ((2 * n + 1) as f64) / ((2 * n + 2) as f64);
+        n += 1;
+    }
+    c
+};
+
 /// ∫ √(R² − u²) du from −R to `a` (clamped to [−R, R]).
-fn half_disk(a: f64, r: f64) -> f64 {
+pub fn half_disk(a: f64, r: f64) -> f64 {
     let a = a.clamp(-r, r);
     let s = (r * r - a * a).max(0.0).sqrt();
-    0.5 * (a * s + r * r * (a / r).asin()) + 0.25 * std::f64::consts::PI * r * r
+    0.5 * (a * s + r * r * asin(a / r)) + 0.25 * std::f64::consts::PI * r * r
 }
 
 /// ∫ √(R² − u²) du over [a, b] ∩ [−R, R].
@@ -47,6 +74,132 @@ pub fn disk_rect_area(cx: f64, cy: f64, r: f64, x0: f64, x1: f64, y0: f64, y1: f
     let (x0, x1, y0, y1) = (x0 - cx, x1 - cx, y0 - cy, y1 - cy);
     let a = corner(x1, y1, r) - corner(x0, y1, r) - corner(x1, y0, r) + corner(x0, y0, r);
     a.max(0.0)
+}
+
+/// Exact pixel coverage of one circle, with the primitive G(x) = ∫₋ᵣˣ √(r² − u²) du
+/// evaluated once per pixel column boundary and once per row boundary, so that each pixel
+/// costs four corner terms of plain arithmetic (the same closed form as `disk_rect_area`).
+#[derive(Default)]
+pub struct CircleCoverage {
+    r: f64,
+    half_area: f64,
+    x0: usize,
+    y0: usize,
+    /// x − cx and G(x − cx) at column boundaries x0, x0 + 1, …
+    cols: Vec<(f64, f64)>,
+    /// y − cy, w = √(r² − y²) and G(w) at row boundaries y0, y0 + 1, …
+    rows: Vec<(f64, f64, f64)>,
+}
+
+impl CircleCoverage {
+    /// Prepares the pixel squares [x0, x1) × [y0, y1) for the circle at (cx, cy), radius r.
+    pub fn prepare(&mut self, cx: f64, cy: f64, r: f64, (x0, x1, y0, y1): (usize, usize, usize, usize)) {
+        self.r = r;
+        self.half_area = 0.5 * std::f64::consts::PI * r * r;
+        self.x0 = x0;
+        self.y0 = y0;
+        self.cols.clear();
+        self.cols.extend((x0..=x1).map(|x| {
+            let dx = x as f64 - cx;
+            (dx, half_disk(dx, r))
+        }));
+        self.rows.clear();
+        self.rows.extend((y0..=y1).map(|y| {
+            let dy = y as f64 - cy;
+            let w = (r * r - dy * dy).max(0.0).sqrt();
+            (dy, w, half_disk(w, r))
+        }));
+    }
+
+    #[inline]
+    fn corner(&self, (x, gx): (f64, f64), (y, w, gw): (f64, f64, f64)) -> f64 {
+        let r = self.r;
+        if x <= -r || y <= -r {
+            return 0.0;
+        }
+        if y >= r {
+            return 2.0 * gx;
+        }
+        let gmw = self.half_area - gw; // G(−w)
+        let inner = if x > -w { y * (x.min(w) + w) + if x < w { gx } else { gw } - gmw } else { 0.0 };
+        if y >= 0.0 {
+            2.0 * if x < -w { gx } else { gmw } + inner + if x > w { 2.0 * (gx - gw) } else { 0.0 }
+        } else {
+            inner
+        }
+    }
+
+    /// Covered area of pixel (px, py), which must lie in the prepared box.
+    #[inline]
+    pub fn pixel(&self, px: usize, py: usize) -> f64 {
+        let (i, j) = (px - self.x0, py - self.y0);
+        let (c0, c1, r0, r1) = (self.cols[i], self.cols[i + 1], self.rows[j], self.rows[j + 1]);
+        (self.corner(c1, r1) - self.corner(c0, r1) - self.corner(c1, r0) + self.corner(c0, r0)).clamp(0.0, 1.0)
+    }
+}
+
+/// Signed area of the unit disk ∩ triangle (0, p, q).
+fn disk_triangle(p: glam::DVec2, q: glam::DVec2) -> f64 {
+    let d = q - p;
+    let (a, b, c) = (d.length_squared(), p.dot(d), p.length_squared() - 1.0);
+    let mut ts = [0.0, 1.0, 1.0, 1.0];
+    let mut n = 1;
+    let disc = b * b - a * c;
+    if a > 0.0 && disc > 0.0 {
+        let root = disc.sqrt();
+        for t in [(-b - root) / a, (-b + root) / a] {
+            if t > 0.0 && t < 1.0 {
+                ts[n] = t;
+                n += 1;
+            }
+        }
+    }
+    ts[n] = 1.0;
+    let mut area = 0.0;
+    for k in 0..n {
+        let (s, e) = (p + d * ts[k], p + d * ts[k + 1]);
+        let mid = p + d * (0.5 * (ts[k] + ts[k + 1]));
+        let cross = s.perp_dot(e);
+        area += if mid.length_squared() <= 1.0 { 0.5 * cross } else { 0.5 * cross.atan2(s.dot(e)) };
+    }
+    area
+}
+
+/// Area of the unit disk inside a convex polygon (either orientation).
+pub fn disk_polygon_area(poly: &[glam::DVec2]) -> f64 {
+    let n = poly.len();
+    (0..n).map(|i| disk_triangle(poly[i], poly[(i + 1) % n])).sum::<f64>().abs()
+}
+
+/// Area of a polygon (any simple polygon, concave too) inside the square [x, x+1] × [y, y+1]:
+/// the polygon clipped by each side of the square in turn (Sutherland–Hodgman; a convex clip
+/// window works for any subject), then the shoelace formula. `scratch` holds two buffers.
+pub fn polygon_pixel_area(poly: &[glam::DVec2], x: f64, y: f64, scratch: &mut (Vec<glam::DVec2>, Vec<glam::DVec2>)) -> f64 {
+    let (a, b) = scratch;
+    a.clear();
+    a.extend_from_slice(poly);
+    let sides: [(usize, f64, bool); 4] = [(0, x, true), (0, x + 1.0, false), (1, y, true), (1, y + 1.0, false)];
+    for (axis, bound, keep_above) in sides {
+        b.clear();
+        let inside = |p: &glam::DVec2| if keep_above { p[axis] >= bound } else { p[axis] <= bound };
+        for i in 0..a.len() {
+            let (p, q) = (a[i], a[(i + 1) % a.len()]);
+            let (ip, iq) = (inside(&p), inside(&q));
+            if ip {
+                b.push(p);
+            }
+            if ip != iq {
+                let t = (bound - p[axis]) / (q[axis] - p[axis]);
+                b.push(p + (q - p) * t);
+            }
+        }
+        std::mem::swap(a, b);
+        if a.is_empty() {
+            return 0.0;
+        }
+    }
+    let n = a.len();
+    (0.5 * (0..n).map(|i| a[i].perp_dot(a[(i + 1) % n])).sum::<f64>()).abs().min(1.0)
 }
 
 #[cfg(test)]
@@ -91,5 +244,60 @@ mod tests {
             }
             assert!((total - std::f64::consts::PI * r * r).abs() < 1e-9, "{total}");
         }
+    }
+
+    #[test]
+    fn asin_matches_the_library() {
+        for i in -1000..=1000 {
+            let t = i as f64 / 1000.0;
+            assert!((asin(t) - t.asin()).abs() < 4e-15, "{t}");
+        }
+    }
+
+    #[test]
+    fn circle_coverage_equals_the_direct_form() {
+        let mut cov = CircleCoverage::default();
+        for (cx, cy, r) in [(3.3, 2.7, 2.1), (10.5, 10.5, 0.4), (20.25, 20.75, 11.3), (7.0, 7.0, 3.0)] {
+            let bx = ((cx - r).floor() as usize, (cx + r).floor() as usize + 1, (cy - r).floor() as usize, (cy + r).floor() as usize + 1);
+            cov.prepare(cx, cy, r, bx);
+            for px in bx.0..bx.1 {
+                for py in bx.2..bx.3 {
+                    let direct = disk_rect_area(cx, cy, r, px as f64, px as f64 + 1.0, py as f64, py as f64 + 1.0).min(1.0);
+                    assert!((cov.pixel(px, py) - direct).abs() < 1e-9, "({cx}, {cy}, {r}) at ({px}, {py})");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn disk_in_polygons() {
+        use glam::DVec2;
+        let square = |s: f64| [DVec2::new(-s, -s), DVec2::new(s, -s), DVec2::new(s, s), DVec2::new(-s, s)];
+        assert!((disk_polygon_area(&square(2.0)) - std::f64::consts::PI).abs() < 1e-12);
+        assert!((disk_polygon_area(&square(0.5)) - 1.0).abs() < 1e-12);
+        // Unit square with a corner at the centre: a quarter disk.
+        let q = [DVec2::new(0.0, 0.0), DVec2::new(1.0, 0.0), DVec2::new(1.0, 1.0), DVec2::new(0.0, 1.0)];
+        assert!((disk_polygon_area(&q) - std::f64::consts::FRAC_PI_4).abs() < 1e-12);
+        for (cx, cy, r) in [(3.3, 2.7, 2.1), (0.5, 0.5, 0.3)] {
+            for px in -3..7 {
+                for py in -3..7 {
+                    let (x, y) = (px as f64, py as f64);
+                    let poly: Vec<DVec2> = [(x, y), (x + 1.0, y), (x + 1.0, y + 1.0), (x, y + 1.0)].iter().map(|&(u, v)| DVec2::new((u - cx) / r, (v - cy) / r)).collect();
+                    let a = disk_polygon_area(&poly) * r * r;
+                    assert!((a - disk_rect_area(cx, cy, r, x, x + 1.0, y, y + 1.0)).abs() < 1e-9);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn polygon_clipped_by_pixels() {
+        use glam::DVec2;
+        // An L-shaped (concave) polygon of area 3, swept over the pixels it touches.
+        let l: Vec<DVec2> = [(0.3, 0.3), (2.3, 0.3), (2.3, 1.3), (1.3, 1.3), (1.3, 2.3), (0.3, 2.3)].iter().map(|&(x, y)| DVec2::new(x, y)).collect();
+        let mut scratch = Default::default();
+        let total: f64 = (0..3).flat_map(|x| (0..3).map(move |y| (x, y))).map(|(x, y)| polygon_pixel_area(&l, x as f64, y as f64, &mut scratch)).sum();
+        assert!((total - 3.0).abs() < 1e-12, "{total}");
+        assert!((polygon_pixel_area(&l, 1.0, 1.0, &mut scratch) - (0.3 * 0.3 + 2.0 * 0.3 * 0.7)).abs() < 1e-12);
     }
 }

@@ -1,19 +1,35 @@
-//! Display (seed §3): spheres drawn as circles (line drawing, depth-cued), as solid disks in a
-//! depth buffer (the seed's constant frontmost depth, or the exact depth of the sphere surface),
-//! anti-aliased by exact pixel coverage, or shaded. Perspective is exact: every pixel of a
-//! sphere's projected bounding box is resolved by a ray–sphere test, so outlines are the true
-//! ellipses. Sphere order never changes the image: depth ties go to the lower sphere index.
+//! Display (seed §3): spheres drawn as circles (the line drawing, depth-cued), as solid disks
+//! in a depth buffer (the seed's constant frontmost depth, or the exact depth of the sphere
+//! surface), anti-aliased by the exact covered pixel area, shaded, or as the outline drawing;
+//! environment polygons share the depth buffer. Perspective is exact (each sphere's image is
+//! the true ellipse). Item order never changes the image: depth ties go to a rank that depends
+//! only on each item's geometry and colour.
 
 pub mod camera;
 pub mod coverage;
+mod buffer;
+mod ellipse;
+mod lines;
+mod outline;
+mod polygons;
+mod resolve;
+mod spheres;
+mod svg;
 
+use crate::collide::Polygon;
 use crate::error::{Error, Result};
-use camera::{Camera, Projection};
+use buffer::Fragments;
+use camera::Camera;
+use coverage::CircleCoverage;
+use ellipse::SphereImage;
 use glam::DVec3;
+use lines::LineBuffer;
+use polygons::{PolygonScratch, ProjectedPolygon};
+use spheres::Fill;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Mode {
-    /// Each sphere's outline, intensity by depth; no hidden-surface removal.
+    /// Each sphere's outline, intensity by depth; no hidden-surface removal (the seed's Fig. 1).
     Circles,
     /// Solid disks at the depth of each sphere's frontmost point (the seed's Fig. 2).
     Disks,
@@ -21,11 +37,15 @@ pub enum Mode {
     ExactDisks,
     /// Exact-depth disks with edges shaded by the exact covered pixel area (Fig. 3).
     Antialiased,
-    /// Per-pixel Lambert lighting of the sphere surfaces.
+    /// Per-pixel Lambert lighting of the sphere surfaces, anti-aliased.
     Shaded,
+    /// Only the visible edges of the body's structure (Fig. 4).
+    Outline,
 }
 
 impl Mode {
+    pub const NAMES: &'static str = "circles, disks, exact, antialiased, shaded or outline";
+
     pub fn parse(s: &str) -> Result<Mode> {
         Ok(match s {
             "circles" => Mode::Circles,
@@ -33,8 +53,13 @@ impl Mode {
             "exact" => Mode::ExactDisks,
             "antialiased" | "aa" => Mode::Antialiased,
             "shaded" => Mode::Shaded,
-            other => return Err(Error::value(format!("mode '{other}': expected circles, disks, exact, antialiased or shaded"))),
+            "outline" => Mode::Outline,
+            other => return Err(Error::value(format!("mode '{other}': expected {}", Mode::NAMES))),
         })
+    }
+
+    fn is_line_drawing(self) -> bool {
+        matches!(self, Mode::Circles | Mode::Outline)
     }
 }
 
@@ -43,231 +68,247 @@ pub struct Style {
     pub background: [f64; 3],
     /// Brightness at the nearest and the farthest depth (the seed: closer lighter).
     pub near_far: [f64; 2],
-    /// Per sphere colour (RGB 0..1); None draws grey.
-    pub colors: Option<Vec<[f64; 3]>>,
+    /// Colour of spheres without one (RGB 0..1); None: white on a dark background, black on
+    /// a light one.
+    pub body_color: Option<[f64; 3]>,
+    /// Colour of polygons without one.
+    pub polygon_color: [f64; 3],
+    /// Spheres drawn in a colour of their own, over `Scene::colors`: (sphere index, RGB).
+    pub highlight: Vec<(usize, [f64; 3])>,
 }
 
 impl Default for Style {
     fn default() -> Self {
-        Style { background: [0.0; 3], near_far: [1.0, 0.35], colors: None }
+        Style { background: [0.0; 3], near_far: [1.0, 0.35], body_color: None, polygon_color: [0.62, 0.6, 0.56], highlight: Vec::new() }
     }
 }
 
-/// A sphere seen by the camera: centre in the camera frame, radius, index, and its rank in an
-/// order that depends only on geometry (for deterministic depth ties).
-#[derive(Clone, Copy)]
-struct Seen {
-    c: DVec3,
-    r: f64,
-    k: usize,
-    rank: usize,
+/// What is drawn: world spheres `[x, y, z, r]` (non-finite or non-positive ones are skipped:
+/// the segments outside a logical window), their colours, their parts (segments, numbered
+/// across bodies) with the pairs of adjacent parts (for the outline), and polygons.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Scene<'a> {
+    pub spheres: &'a [[f64; 4]],
+    pub colors: Option<&'a [[f64; 3]]>,
+    pub parts: Option<&'a [u32]>,
+    pub adjacent_parts: &'a [(u32, u32)],
+    pub polygons: &'a [Polygon],
 }
 
-/// The fragment of a sphere at a pixel: depth along z, coverage, and the surface normal.
+/// What one item (sphere or polygon) of the picture is, by rank.
 #[derive(Clone, Copy)]
-struct Fragment {
-    depth: f64,
-    coverage: f64,
-    normal: DVec3,
+enum Item {
+    Sphere { image: usize },
+    Polygon { index: usize },
 }
 
-fn fragment(cam: &Camera, s: &Seen, px: usize, py: usize, mode: Mode) -> Option<Fragment> {
-    let (u, v) = (px as f64 + 0.5, py as f64 + 0.5);
-    match cam.projection {
-        Projection::Orthographic { scale } => {
-            let (x, y) = ((u - cam.cx) / scale, (v - cam.cy) / scale);
-            let (dx, dy) = (x - s.c.x, y - s.c.y);
-            let rho2 = dx * dx + dy * dy;
-            let coverage = if mode == Mode::Antialiased {
-                // Exact area only where the outline crosses the pixel: a pixel's corners are
-                // within √2/2 of its centre.
-                let (ux, uy, ur) = (s.c.x * scale + cam.cx, s.c.y * scale + cam.cy, s.r * scale);
-                let d = rho2.sqrt() * scale;
-                if d <= ur - std::f64::consts::FRAC_1_SQRT_2 {
-                    1.0
-                } else if d >= ur + std::f64::consts::FRAC_1_SQRT_2 {
-                    0.0
-                } else {
-                    coverage::disk_rect_area(ux, uy, ur, px as f64, px as f64 + 1.0, py as f64, py as f64 + 1.0)
+/// Reusable buffers: drawing many frames with one `Renderer` allocates nothing per frame.
+#[derive(Default)]
+pub struct Renderer {
+    frags: Fragments,
+    lines: LineBuffer,
+    cov: CircleCoverage,
+    poly: PolygonScratch,
+    images: Vec<SphereImage>,
+    /// Input index of each image.
+    sphere_of: Vec<usize>,
+    projected: Vec<ProjectedPolygon>,
+    /// By rank: the item and its base colour.
+    items: Vec<(Item, [f64; 3])>,
+    /// Rank of each image, and of each projected polygon.
+    image_rank: Vec<u32>,
+    polygon_rank: Vec<u32>,
+    /// Depth range of the scene, for depth cueing.
+    depth_range: (f64, f64),
+}
+
+fn check(cam: &Camera, scene: &Scene, style: &Style) -> Result<()> {
+    let n = scene.spheres.len();
+    if let Some(c) = scene.colors {
+        if c.len() != n {
+            return Err(Error::value(format!("{} colours for {} spheres", c.len(), n)));
+        }
+    }
+    if let Some(p) = scene.parts {
+        if p.len() != n {
+            return Err(Error::value(format!("{} parts for {} spheres", p.len(), n)));
+        }
+    }
+    if let Some(&(k, _)) = style.highlight.iter().find(|h| h.0 >= n) {
+        return Err(Error::value(format!("highlight: sphere {k} of {n}")));
+    }
+    if cam.width * cam.height == 0 {
+        return Err(Error::value("camera: empty image"));
+    }
+    Ok(())
+}
+
+fn geometry_hash(s: &[f64; 4], c: [f64; 3]) -> u64 {
+    let mut h = 0x9E37_79B9_7F4A_7C15u64;
+    for v in s.iter().chain(c.iter()) {
+        h = (h ^ v.to_bits()).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        h ^= h >> 31;
+    }
+    h
+}
+
+impl Renderer {
+    pub fn new() -> Renderer {
+        Renderer::default()
+    }
+
+    /// Projects the scene and ranks its items (shared by raster and SVG output).
+    fn prepare(&mut self, cam: &Camera, scene: &Scene, style: &Style) -> Result<()> {
+        check(cam, scene, style)?;
+        self.images.clear();
+        self.sphere_of.clear();
+        for (k, s) in scene.spheres.iter().enumerate() {
+            if s.iter().all(|v| v.is_finite()) && s[3] > 0.0 {
+                let c = cam.camera_from_world.transform_point3(DVec3::new(s[0], s[1], s[2]));
+                if let Some(img) = SphereImage::new(cam, c, s[3]) {
+                    self.images.push(img);
+                    self.sphere_of.push(k);
                 }
-            } else if rho2 <= s.r * s.r {
-                1.0
-            } else {
-                0.0
-            };
-            if coverage <= 0.0 {
-                return None;
             }
-            let h = (s.r * s.r - rho2).max(0.0).sqrt();
-            let normal = DVec3::new(dx, dy, -h) / s.r;
-            Some(Fragment { depth: if mode == Mode::Disks { s.c.z - s.r } else { s.c.z - h }, coverage, normal })
         }
-        Projection::Perspective { fx, fy } => {
-            let d = DVec3::new((u - cam.cx) / fx, (v - cam.cy) / fy, 1.0).normalize();
-            let b = d.dot(s.c);
-            let disc = b * b - (s.c.length_squared() - s.r * s.r);
-            if disc < 0.0 {
-                return None;
+        let [r, g, b] = style.background;
+        let contrast = if 0.3 * r + 0.59 * g + 0.11 * b > 0.5 { [0.0; 3] } else { [1.0; 3] };
+        let body = style.body_color.unwrap_or(contrast);
+        let mut color: Vec<[f64; 3]> = self.sphere_of.iter().map(|&k| scene.colors.map_or(body, |c| c[k])).collect();
+        for &(k, c) in &style.highlight {
+            if let Some(i) = self.sphere_of.iter().position(|&s| s == k) {
+                color[i] = c;
             }
-            let t = b - disc.sqrt();
-            let p = d * t;
-            Some(Fragment { depth: if mode == Mode::Disks { s.c.z - s.r } else { p.z }, coverage: 1.0, normal: (p - s.c) / s.r })
         }
+        let mut order: Vec<(u64, usize)> = self.sphere_of.iter().enumerate().map(|(i, &k)| (geometry_hash(&scene.spheres[k], color[i]), i)).collect();
+        order.sort_unstable();
+        self.items.clear();
+        self.image_rank.resize(self.images.len(), 0);
+        for (rank, &(_, i)) in order.iter().enumerate() {
+            self.image_rank[i] = rank as u32;
+            self.items.push((Item::Sphere { image: i }, color[i]));
+        }
+        self.projected.clear();
+        self.polygon_rank.clear();
+        let outer = polygons::outer_edges(scene.polygons);
+        for (p, outer) in scene.polygons.iter().zip(&outer) {
+            if let Some(pp) = ProjectedPolygon::new(cam, p, outer) {
+                self.polygon_rank.push(self.items.len() as u32);
+                self.items.push((Item::Polygon { index: self.projected.len() }, p.color.unwrap_or(style.polygon_color)));
+                self.projected.push(pp);
+            }
+        }
+        let sphere_range = self.images.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), s| (a.min(s.c.z - s.r), b.max(s.c.z + s.r)));
+        self.depth_range = if sphere_range.0 <= sphere_range.1 {
+            sphere_range
+        } else {
+            self.projected.iter().flat_map(|p| p.camera_points.iter()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.z), b.max(p.z)))
+        };
+        Ok(())
     }
-}
 
-/// The pixel box a sphere can touch (perspective: bounds of the tangent cone's image).
-fn pixel_box(cam: &Camera, s: &Seen) -> Option<(usize, usize, usize, usize)> {
-    let (u0, u1, v0, v1) = match cam.projection {
-        Projection::Orthographic { scale } => {
-            let (u, v, r) = (s.c.x * scale + cam.cx, s.c.y * scale + cam.cy, s.r * scale + 1.0);
-            (u - r, u + r, v - r, v + r)
-        }
-        Projection::Perspective { fx, fy } => {
-            if s.c.z - s.r <= 1e-6 {
-                return None; // reaches behind the camera: not drawn
-            }
-            let (near, far) = (s.c.z - s.r, s.c.z + s.r);
-            let ex = [(s.c.x - s.r) / near, (s.c.x - s.r) / far, (s.c.x + s.r) / near, (s.c.x + s.r) / far];
-            let ey = [(s.c.y - s.r) / near, (s.c.y - s.r) / far, (s.c.y + s.r) / near, (s.c.y + s.r) / far];
-            let mm = |e: [f64; 4]| e.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(*x), b.max(*x)));
-            let ((x0, x1), (y0, y1)) = (mm(ex), mm(ey));
-            (x0 * fx + cam.cx - 1.0, x1 * fx + cam.cx + 1.0, y0 * fy + cam.cy - 1.0, y1 * fy + cam.cy + 1.0)
-        }
-    };
-    let clampx = |u: f64| u.floor().clamp(0.0, cam.width as f64) as usize;
-    let clampy = |v: f64| v.floor().clamp(0.0, cam.height as f64) as usize;
-    let (a, b, c, d) = (clampx(u0), (clampx(u1) + 1).min(cam.width), clampy(v0), (clampy(v1) + 1).min(cam.height));
-    (a < b && c < d).then_some((a, b, c, d))
-}
-
-/// Renders world spheres `[x, y, z, r]` to RGBA8, row-major, `height × width × 4`.
-pub fn render(cam: &Camera, spheres: &[[f64; 4]], mode: Mode, style: &Style) -> Result<Vec<u8>> {
-    if let Some(c) = &style.colors {
-        if c.len() != spheres.len() {
-            return Err(Error::value(format!("{} colours for {} spheres", c.len(), spheres.len())));
-        }
-    }
-    if mode == Mode::Antialiased && matches!(cam.projection, Projection::Perspective { .. }) {
-        return Err(Error::value("anti-aliased disks are exact for orthographic cameras only so far; use 'exact' or 'shaded' in perspective"));
-    }
-    let mut seen: Vec<Seen> = spheres
-        .iter()
-        .enumerate()
-        .filter(|(_, s)| s.iter().all(|v| v.is_finite()) && s[3] > 0.0)
-        .map(|(k, s)| Seen { c: cam.camera_from_world.transform_point3(DVec3::new(s[0], s[1], s[2])), r: s[3], k, rank: 0 })
-        .collect();
-    let geometry = |s: &Seen| [s.r, s.c.x, s.c.y, s.c.z];
-    let mut order: Vec<usize> = (0..seen.len()).collect();
-    order.sort_by(|&a, &b| {
-        let (ga, gb) = (geometry(&seen[a]), geometry(&seen[b]));
-        ga.iter().zip(&gb).map(|(x, y)| x.total_cmp(y)).find(|o| o.is_ne()).unwrap_or(std::cmp::Ordering::Equal)
-    });
-    for (rank, &i) in order.iter().enumerate() {
-        seen[i].rank = rank;
-    }
-    let (zn, zf) = seen.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), s| (a.min(s.c.z - s.r), b.max(s.c.z + s.r)));
-    let cue = |z: f64| {
+    fn cue(&self, style: &Style, z: f64) -> f64 {
+        let (zn, zf) = self.depth_range;
         let t = if zf > zn { ((z - zn) / (zf - zn)).clamp(0.0, 1.0) } else { 0.0 };
         style.near_far[0] + (style.near_far[1] - style.near_far[0]) * t
-    };
-    let base = |k: usize| style.colors.as_ref().map_or([1.0; 3], |c| c[k]);
-    let (w, h) = (cam.width, cam.height);
-    let mut rgb = vec![style.background; w * h];
-    match mode {
-        Mode::Circles => {
-            // Each outline a one-pixel line, brightness by the centre's depth; the brightest wins.
-            let mut best = vec![(0.0f64, usize::MAX); w * h];
-            for s in &seen {
-                let Some((x0, x1, y0, y1)) = pixel_box(cam, s) else { continue };
-                let level = cue(s.c.z);
-                for py in y0..y1 {
-                    for px in x0..x1 {
-                        let line = (1.0 - outline_distance(cam, s, px, py).abs()).clamp(0.0, 1.0) * level;
-                        let cell = &mut best[py * w + px];
-                        if line > cell.0 || (line == cell.0 && line > 0.0 && s.rank < cell.1) {
-                            *cell = (line, s.rank);
-                        }
-                    }
-                }
-            }
-            let by_rank: Vec<usize> = order.iter().map(|&i| seen[i].k).collect();
-            for (p, (a, rank)) in rgb.iter_mut().zip(best) {
-                if rank != usize::MAX {
-                    let c = base(by_rank[rank]);
-                    *p = [0, 1, 2].map(|i| style.background[i] + (c[i] - style.background[i]) * a);
-                }
-            }
-        }
-        _ => {
-            // The LAYERS nearest fragments per pixel (depth, geometric rank, coverage), kept in
-            // order, composited front to back over the background. Order of the spheres does
-            // not matter. Without anti-aliasing every coverage is 1 and one layer decides.
-            let layers_n = if mode == Mode::Antialiased { 4 } else { 1 };
-            let none = (f32::INFINITY, u32::MAX, 0.0f32);
-            let mut layers = vec![none; w * h * layers_n];
-            for s in &seen {
-                let Some((x0, x1, y0, y1)) = pixel_box(cam, s) else { continue };
-                let rank = s.rank as u32;
-                for py in y0..y1 {
-                    for px in x0..x1 {
-                        let Some(f) = fragment(cam, s, px, py, mode) else { continue };
-                        let cell = &mut layers[(py * w + px) * layers_n..(py * w + px + 1) * layers_n];
-                        let key = (f.depth as f32, rank);
-                        if let Some(at) = cell.iter().position(|l| key < (l.0, l.1)) {
-                            cell.copy_within(at..layers_n - 1, at + 1);
-                            cell[at] = (key.0, rank, f.coverage as f32);
-                        }
-                    }
-                }
-            }
-            let light = DVec3::new(-0.4, -0.6, -1.0).normalize();
-            let by_rank: Vec<usize> = order.to_vec();
-            for (i, p) in rgb.iter_mut().enumerate() {
-                let (px, py) = (i % w, i / w);
-                let mut color = style.background;
-                for &(depth, rank, cov) in layers[i * layers_n..(i + 1) * layers_n].iter().rev() {
-                    if rank == u32::MAX {
-                        continue;
-                    }
-                    let sphere = &seen[by_rank[rank as usize]];
-                    let c = base(sphere.k);
-                    let lit = if mode == Mode::Shaded {
-                        let n = fragment(cam, sphere, px, py, Mode::ExactDisks).map_or(DVec3::NEG_Z, |f| f.normal);
-                        0.25 + 0.75 * n.dot(light).max(0.0)
-                    } else {
-                        1.0
-                    };
-                    let g = cue(depth as f64) * lit;
-                    let a = cov as f64;
-                    color = [0, 1, 2].map(|k| c[k] * g * a + color[k] * (1.0 - a));
-                }
-                *p = color;
-            }
+    }
+
+    /// Parts are related when they are the same or adjacent (no outline between them).
+    fn related(&self, scene: &Scene) -> impl Fn(usize, usize) -> bool + '_ {
+        let parts: Option<Vec<u32>> = scene.parts.map(|p| self.sphere_of.iter().map(|&k| p[k]).collect());
+        let mut adjacent: Vec<(u32, u32)> = scene.adjacent_parts.iter().flat_map(|&(a, b)| [(a, b), (b, a)]).collect();
+        adjacent.sort_unstable();
+        move |i, j| match &parts {
+            None => i == j,
+            Some(p) => p[i] == p[j] || adjacent.binary_search(&(p[i], p[j])).is_ok(),
         }
     }
-    Ok(rgb.iter().flat_map(|c| [to_u8(c[0]), to_u8(c[1]), to_u8(c[2]), 255]).collect())
+
+    /// Draws into `out`: RGBA8, row-major, `height × width × 4`.
+    pub fn render_into(&mut self, cam: &Camera, scene: &Scene, mode: Mode, style: &Style, out: &mut [u8]) -> Result<()> {
+        if out.len() != cam.width * cam.height * 4 {
+            return Err(Error::value(format!("output has {} bytes; expected {}×{}×4", out.len(), cam.height, cam.width)));
+        }
+        self.prepare(cam, scene, style)?;
+        let bg = [to_u8(style.background[0]), to_u8(style.background[1]), to_u8(style.background[2]), 255];
+        let word = u32::from_ne_bytes(bg);
+        for px in out.chunks_exact_mut(4) {
+            px.copy_from_slice(&word.to_ne_bytes());
+        }
+        if mode.is_line_drawing() {
+            self.draw_lines(cam, scene, mode, style);
+            let colors: Vec<[f64; 3]> = self.items.iter().map(|i| i.1).collect();
+            self.lines.resolve(style.background, |rank| colors[rank as usize], out);
+            return Ok(());
+        }
+        self.frags.reset(cam.width, cam.height);
+        let fill = match mode {
+            Mode::Disks => Fill::Constant,
+            Mode::ExactDisks => Fill::Exact,
+            _ => Fill::Antialiased,
+        };
+        for (i, img) in self.images.iter().enumerate() {
+            spheres::draw(&mut self.frags, img, self.image_rank[i], fill, &mut self.cov);
+        }
+        for (p, &rank) in self.projected.iter().zip(&self.polygon_rank) {
+            polygons::draw(&mut self.frags, cam, p, rank, mode == Mode::Disks, fill == Fill::Antialiased, &mut self.poly);
+        }
+        resolve::resolve(self, cam, mode, style, out);
+        Ok(())
+    }
+
+    fn draw_lines(&mut self, cam: &Camera, scene: &Scene, mode: Mode, style: &Style) {
+        self.lines.reset(cam.width, cam.height);
+        let mut lines = std::mem::take(&mut self.lines);
+        if mode == Mode::Circles {
+            for (i, img) in self.images.iter().enumerate() {
+                lines.ring(img, self.cue(style, img.c.z), self.image_rank[i]);
+            }
+        } else {
+            for run in self.outline_runs(cam, scene) {
+                let rank = self.image_rank[run.sphere];
+                for (k, pair) in run.points.windows(2).enumerate() {
+                    lines.segment(pair[0], pair[1], self.cue(style, run.depths[k]), rank);
+                }
+                if run.closed {
+                    let n = run.points.len();
+                    lines.segment(run.points[n - 1], run.points[0], self.cue(style, run.depths[n - 1]), rank);
+                }
+            }
+        }
+        for (p, &rank) in self.projected.iter().zip(&self.polygon_rank) {
+            let n = p.points.len();
+            for i in 0..n {
+                let z = 0.5 * (p.camera_points[i].z + p.camera_points[(i + 1) % n].z);
+                lines.segment(p.points[i], p.points[(i + 1) % n], self.cue(style, z), rank);
+            }
+        }
+        self.lines = lines;
+    }
+
+    fn outline_runs(&self, cam: &Camera, scene: &Scene) -> Vec<outline::Run> {
+        let related = self.related(scene);
+        outline::runs(&self.images, cam.width, cam.height, related)
+    }
+
+    /// The picture as SVG: circles (ellipses in perspective) with depth-cued strokes, the
+    /// outline's polylines, and polygons, back to front. Solid modes are raster only.
+    pub fn svg(&mut self, cam: &Camera, scene: &Scene, mode: Mode, style: &Style) -> Result<String> {
+        if !mode.is_line_drawing() {
+            return Err(Error::value("SVG output is for the circles and outline modes (solid modes draw to PNG or arrays)"));
+        }
+        self.prepare(cam, scene, style)?;
+        Ok(svg::write(self, cam, scene, mode, style))
+    }
+}
+
+/// Renders a scene to a new RGBA8 buffer (`height × width × 4`).
+pub fn render(cam: &Camera, scene: &Scene, mode: Mode, style: &Style) -> Result<Vec<u8>> {
+    let mut out = vec![0u8; cam.width * cam.height * 4];
+    Renderer::new().render_into(cam, scene, mode, style, &mut out)?;
+    Ok(out)
 }
 
 fn to_u8(v: f64) -> u8 {
     (v.clamp(0.0, 1.0) * 255.0).round() as u8
-}
-
-/// Signed distance (pixels) from a pixel centre to a sphere's outline in the image.
-fn outline_distance(cam: &Camera, s: &Seen, px: usize, py: usize) -> f64 {
-    let (u, v) = (px as f64 + 0.5, py as f64 + 0.5);
-    match cam.projection {
-        Projection::Orthographic { scale } => {
-            let (du, dv) = (u - (s.c.x * scale + cam.cx), v - (s.c.y * scale + cam.cy));
-            (du * du + dv * dv).sqrt() - s.r * scale
-        }
-        Projection::Perspective { fx, fy } => {
-            // The outline is where the ray grazes the sphere: the angle between the ray and the
-            // centre's direction equals asin(r / |c|); the angular difference, in pixels.
-            let d = DVec3::new((u - cam.cx) / fx, (v - cam.cy) / fy, 1.0).normalize();
-            let angle = d.angle_between(s.c);
-            let grazing = (s.r / s.c.length()).clamp(-1.0, 1.0).asin();
-            (angle - grazing) * fx.min(fy)
-        }
-    }
 }

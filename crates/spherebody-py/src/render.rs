@@ -1,0 +1,214 @@
+//! Drawing for Python: `render(...)` → (H, W, 4) uint8, `render_svg(...)` → str, and
+//! `Renderer` (the same with buffers kept between frames).
+
+use crate::collide::PyEnvironment;
+use crate::convert::{array, f64_data};
+use crate::errors::{arg_err, IntoPy};
+use crate::raster::PyCamera;
+use crate::state::PyState;
+use numpy::{AllowTypeChange, PyArray3, PyArrayLikeDyn, PyArrayMethods, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use spherebody_core::raster::{Mode, Renderer, Scene, Style};
+use std::sync::Arc;
+
+type Arr<'py> = PyArrayLikeDyn<'py, f64, AllowTypeChange>;
+
+/// The scene's owned arrays, gathered from States or arrays.
+struct Gathered {
+    spheres: Vec<[f64; 4]>,
+    colors: Option<Vec<[f64; 3]>>,
+    parts: Option<Vec<u32>>,
+    adjacent: Vec<(u32, u32)>,
+    /// (segment name, first sphere, sphere count) of each body's spheres, for highlights.
+    segments: Vec<(String, usize, usize)>,
+    polygons: Arc<Vec<spherebody_core::collide::Polygon>>,
+    style: Style,
+}
+
+fn add_state(g: &mut Gathered, state: &PyState) {
+    let (model, st) = (state.model(), state.core());
+    let level = &model.levels[st.level()];
+    let (offset, part_offset) = (g.spheres.len(), g.parts.as_ref().map_or(0, |p| p.iter().map(|&v| v + 1).max().unwrap_or(0)));
+    g.spheres.extend_from_slice(&st.spheres);
+    let parts = g.parts.get_or_insert_with(Vec::new);
+    parts.extend(level.segment.iter().map(|&s| part_offset + s as u32));
+    for j in 0..model.n_joints() {
+        g.adjacent.push((part_offset + model.joint_parent[j] as u32, part_offset + model.joint_child[j] as u32));
+    }
+    for (s, &(a, b)) in level.segment_range.iter().enumerate() {
+        g.segments.push((model.segment_names[s].clone(), offset + a, b - a));
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn gather<'py>(
+    scene: &Bound<'py, PyAny>,
+    colors: Option<Arr<'py>>,
+    parts: Option<Vec<u32>>,
+    highlight: Option<&Bound<'py, PyDict>>,
+    environment: Option<PyRef<'py, PyEnvironment>>,
+    background: [f64; 3],
+    near_far: [f64; 2],
+) -> PyResult<Gathered> {
+    let mut g = Gathered { spheres: Vec::new(), colors: None, parts: None, adjacent: Vec::new(), segments: Vec::new(), polygons: Arc::new(Vec::new()), style: Style { background, near_far, ..Style::default() } };
+    if let Ok(state) = scene.cast::<PyState>() {
+        add_state(&mut g, &state.borrow());
+    } else if let Ok(list) = scene.cast::<PyList>() {
+        for (i, item) in list.iter().enumerate() {
+            let state = item.cast::<PyState>().map_err(|_| arg_err(format!("scene[{i}]: expected a State")))?;
+            add_state(&mut g, &state.borrow());
+        }
+    } else {
+        let a: Arr<'py> = scene.extract().map_err(|_| arg_err("scene: expected a State, a list of States, or an (K, 4) array of world spheres"))?;
+        let (d, _) = f64_data(&a, "spheres", &[None, Some(4)])?;
+        g.spheres = d.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]).collect();
+    }
+    let n = g.spheres.len();
+    if let Some(p) = parts {
+        if p.len() != n {
+            return Err(arg_err(format!("parts: {} values for {n} spheres", p.len())));
+        }
+        g.parts = Some(p);
+    }
+    if let Some(c) = colors {
+        let (d, _) = f64_data(&c, "colors", &[Some(n), Some(3)])?;
+        g.colors = Some(d.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect());
+    }
+    if let Some(h) = highlight {
+        for (k, v) in h.iter() {
+            let color: [f64; 3] = v.extract().map_err(|_| arg_err(format!("highlight[{k}]: expected an (r, g, b) colour")))?;
+            if let Ok(i) = k.extract::<usize>() {
+                if i >= n {
+                    return Err(arg_err(format!("highlight: sphere {i} of {n}")));
+                }
+                g.style.highlight.push((i, color));
+            } else if let Ok(name) = k.extract::<String>() {
+                let found: Vec<(usize, usize)> = g.segments.iter().filter(|s| s.0 == name).map(|s| (s.1, s.2)).collect();
+                if found.is_empty() {
+                    return Err(arg_err(format!("highlight: no segment '{name}' in the scene")));
+                }
+                g.style.highlight.extend(found.iter().flat_map(|&(a, m)| (a..a + m).map(move |i| (i, color))));
+            } else {
+                return Err(arg_err("highlight: keys are segment names or sphere indices"));
+            }
+        }
+    }
+    if let Some(env) = environment {
+        g.polygons = env.polygons.clone();
+    }
+    Ok(g)
+}
+
+impl Gathered {
+    fn scene(&self) -> Scene<'_> {
+        Scene { spheres: &self.spheres, colors: self.colors.as_deref(), parts: self.parts.as_deref(), adjacent_parts: &self.adjacent, polygons: &self.polygons }
+    }
+}
+
+fn draw<'py>(py: Python<'py>, r: &mut Renderer, g: &Gathered, cam: &PyCamera, mode: &str, out: Option<Bound<'py, PyArray3<u8>>>) -> PyResult<Bound<'py, PyAny>> {
+    let mode = Mode::parse(mode).py_err()?;
+    let cam = cam.camera;
+    let shape = [cam.height, cam.width, 4];
+    match out {
+        Some(a) => {
+            if a.shape() != shape || !a.is_c_contiguous() {
+                return Err(arg_err(format!("out must be a C-contiguous uint8 array of shape {shape:?}, got {:?}", a.shape())));
+            }
+            {
+                let mut w = a.readwrite();
+                let buf = w.as_slice_mut().map_err(|_| arg_err("out must be contiguous"))?;
+                py.detach(|| r.render_into(&cam, &g.scene(), mode, &g.style, buf)).py_err()?;
+            }
+            Ok(a.into_any())
+        }
+        None => {
+            let mut img = vec![0u8; cam.width * cam.height * 4];
+            py.detach(|| r.render_into(&cam, &g.scene(), mode, &g.style, &mut img)).py_err()?;
+            array(py, img, &shape)
+        }
+    }
+}
+
+/// Draws a scene — a `State`, a list of States (several bodies), or an (K, 4) array of world
+/// spheres — seen by `camera`, in `mode`: "circles", "disks" (the seed's constant depth),
+/// "exact" (per-pixel depth), "antialiased" (exact covered area), "shaded" or "outline".
+/// `environment` polygons share the depth buffer; `highlight` maps segment names (or sphere
+/// indices) to colours; `parts` (one integer per sphere) groups raw spheres for the outline.
+/// Returns (height, width, 4) uint8 RGBA, or fills `out`.
+#[pyfunction]
+#[pyo3(signature = (scene, camera, *, mode = "antialiased", colors = None, highlight = None, environment = None, parts = None, background = [0.0, 0.0, 0.0], near_far = [1.0, 0.35], out = None))]
+#[allow(clippy::too_many_arguments)]
+pub fn render<'py>(
+    py: Python<'py>,
+    scene: &Bound<'py, PyAny>,
+    camera: PyRef<'py, PyCamera>,
+    mode: &str,
+    colors: Option<Arr<'py>>,
+    highlight: Option<&Bound<'py, PyDict>>,
+    environment: Option<PyRef<'py, PyEnvironment>>,
+    parts: Option<Vec<u32>>,
+    background: [f64; 3],
+    near_far: [f64; 2],
+    out: Option<Bound<'py, PyArray3<u8>>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let g = gather(scene, colors, parts, highlight, environment, background, near_far)?;
+    draw(py, &mut Renderer::new(), &g, &camera, mode, out)
+}
+
+/// The line drawings as SVG text: "circles" (ellipses in perspective) or "outline"
+/// (polylines), with environment polygon edges, back to front, depth-cued strokes.
+#[pyfunction]
+#[pyo3(signature = (scene, camera, *, mode = "outline", colors = None, highlight = None, environment = None, parts = None, background = [1.0, 1.0, 1.0], near_far = [1.0, 0.35]))]
+#[allow(clippy::too_many_arguments)]
+pub fn render_svg<'py>(
+    py: Python<'py>,
+    scene: &Bound<'py, PyAny>,
+    camera: PyRef<'py, PyCamera>,
+    mode: &str,
+    colors: Option<Arr<'py>>,
+    highlight: Option<&Bound<'py, PyDict>>,
+    environment: Option<PyRef<'py, PyEnvironment>>,
+    parts: Option<Vec<u32>>,
+    background: [f64; 3],
+    near_far: [f64; 2],
+) -> PyResult<String> {
+    let g = gather(scene, colors, parts, highlight, environment, background, near_far)?;
+    let mode = Mode::parse(mode).py_err()?;
+    let cam = camera.camera;
+    py.detach(|| Renderer::new().svg(&cam, &g.scene(), mode, &g.style)).py_err()
+}
+
+/// `render` with its buffers kept between calls (for many frames of one size).
+#[pyclass(name = "Renderer", module = "spherebody._core")]
+pub struct PyRenderer {
+    inner: Renderer,
+}
+
+#[pymethods]
+impl PyRenderer {
+    #[new]
+    fn new() -> Self {
+        PyRenderer { inner: Renderer::new() }
+    }
+
+    #[pyo3(signature = (scene, camera, *, mode = "antialiased", colors = None, highlight = None, environment = None, parts = None, background = [0.0, 0.0, 0.0], near_far = [1.0, 0.35], out = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn render<'py>(
+        &mut self,
+        py: Python<'py>,
+        scene: &Bound<'py, PyAny>,
+        camera: PyRef<'py, PyCamera>,
+        mode: &str,
+        colors: Option<Arr<'py>>,
+        highlight: Option<&Bound<'py, PyDict>>,
+        environment: Option<PyRef<'py, PyEnvironment>>,
+        parts: Option<Vec<u32>>,
+        background: [f64; 3],
+        near_far: [f64; 2],
+        out: Option<Bound<'py, PyArray3<u8>>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let g = gather(scene, colors, parts, highlight, environment, background, near_far)?;
+        draw(py, &mut self.inner, &g, &camera, mode, out)
+    }
+}
