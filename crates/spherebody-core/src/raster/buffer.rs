@@ -10,8 +10,9 @@ pub(crate) const EMPTY: u64 = u64::MAX;
 
 #[inline]
 pub(crate) fn key(depth: f32, rank: u32) -> u64 {
+    // Negative floats: all bits flipped; positive: the sign bit set (branch-free).
     let b = depth.to_bits();
-    let ordered = if b & 0x8000_0000 != 0 { !b } else { b | 0x8000_0000 };
+    let ordered = b ^ (((b as i32) >> 31) as u32 | 0x8000_0000);
     ((ordered as u64) << 32) | rank as u64
 }
 

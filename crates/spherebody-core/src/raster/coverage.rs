@@ -5,23 +5,33 @@
 /// arcsin on [−1, 1], correct to about 1e-15: a minimax-free Taylor form on |t| ≤ ½ and the
 /// half-angle identity asin t = π/2 − 2 asin √((1 − t)/2) above. Written out (not libm) so
 /// that every machine draws the same bytes.
+#[inline]
 pub fn asin(t: f64) -> f64 {
     let a = t.abs().min(1.0);
+    // Four interleaved Horner chains in x⁸ (Estrin's split) keep the latency short.
     let small = |x: f64| {
-        let x2 = x * x;
-        x * ASIN_SERIES.iter().rev().fold(0.0, |acc, c| acc * x2 + c)
+        let y = x * x;
+        let (y2, y4) = (y * y, y * y * y * y);
+        let c = &ASIN_SERIES;
+        let mut acc = [0.0f64; 4];
+        for k in (0..6).rev() {
+            for (j, v) in acc.iter_mut().enumerate() {
+                *v = *v * y4 + c[4 * k + j];
+            }
+        }
+        x * ((acc[0] + y * acc[1]) + y2 * (acc[2] + y * acc[3]))
     };
     let r = if a <= 0.5 { small(a) } else { std::f64::consts::FRAC_PI_2 - 2.0 * small(((1.0 - a) * 0.5).sqrt()) };
     r.copysign(t)
 }
 
-/// Taylor coefficients of asin x / x in x²: (2n)! / (4ⁿ (n!)² (2n + 1)); 23 terms reach
+/// Taylor coefficients of asin x / x in x²: (2n)! / (4ⁿ (n!)² (2n + 1)); 24 terms reach
 /// 1e-16 on |x| ≤ ½.
-const ASIN_SERIES: [f64; 23] = {
-    let mut c = [0.0; 23];
+const ASIN_SERIES: [f64; 24] = {
+    let mut c = [0.0; 24];
     let mut term = 1.0;
     let mut n = 0;
-    while n < 23 {
+    while n < 24 {
         c[n] = term / (2 * n + 1) as f64;
         term *= ((2 * n + 1) as f64) / ((2 * n + 2) as f64);
         n += 1;
@@ -30,6 +40,7 @@ const ASIN_SERIES: [f64; 23] = {
 };
 
 /// ∫ √(R² − u²) du from −R to `a` (clamped to [−R, R]).
+#[inline]
 pub fn half_disk(a: f64, r: f64) -> f64 {
     let a = a.clamp(-r, r);
     let s = (r * r - a * a).max(0.0).sqrt();
@@ -77,15 +88,18 @@ pub fn disk_rect_area(cx: f64, cy: f64, r: f64, x0: f64, x1: f64, y0: f64, y1: f
 }
 
 /// Exact pixel coverage of one circle, with the primitive G(x) = ∫₋ᵣˣ √(r² − u²) du
-/// evaluated once per pixel column boundary and once per row boundary, so that each pixel
-/// costs four corner terms of plain arithmetic (the same closed form as `disk_rect_area`).
+/// evaluated at most once per pixel column boundary and once per row boundary (on first use:
+/// hidden edges cost nothing), so that each pixel costs four corner terms of plain arithmetic
+/// (the same closed form as `disk_rect_area`).
 #[derive(Default)]
 pub struct CircleCoverage {
     r: f64,
+    cx: f64,
+    cy: f64,
     half_area: f64,
     x0: usize,
     y0: usize,
-    /// x − cx and G(x − cx) at column boundaries x0, x0 + 1, …
+    /// x − cx and G(x − cx) at column boundaries x0, x0 + 1, … (NaN: not yet computed)
     cols: Vec<(f64, f64)>,
     /// y − cy, w = √(r² − y²) and G(w) at row boundaries y0, y0 + 1, …
     rows: Vec<(f64, f64, f64)>,
@@ -93,22 +107,38 @@ pub struct CircleCoverage {
 
 impl CircleCoverage {
     /// Prepares the pixel squares [x0, x1) × [y0, y1) for the circle at (cx, cy), radius r.
+    #[inline]
     pub fn prepare(&mut self, cx: f64, cy: f64, r: f64, (x0, x1, y0, y1): (usize, usize, usize, usize)) {
-        self.r = r;
+        (self.r, self.cx, self.cy) = (r, cx, cy);
         self.half_area = 0.5 * std::f64::consts::PI * r * r;
         self.x0 = x0;
         self.y0 = y0;
         self.cols.clear();
-        self.cols.extend((x0..=x1).map(|x| {
-            let dx = x as f64 - cx;
-            (dx, half_disk(dx, r))
-        }));
+        self.cols.resize(x1 - x0 + 1, (f64::NAN, 0.0));
         self.rows.clear();
-        self.rows.extend((y0..=y1).map(|y| {
-            let dy = y as f64 - cy;
+        self.rows.resize(y1 - y0 + 1, (f64::NAN, 0.0, 0.0));
+    }
+
+    #[inline]
+    fn col(&mut self, i: usize) -> (f64, f64) {
+        let c = &mut self.cols[i];
+        if c.0.is_nan() {
+            let dx = (self.x0 + i) as f64 - self.cx;
+            *c = (dx, half_disk(dx, self.r));
+        }
+        *c
+    }
+
+    #[inline]
+    fn row(&mut self, j: usize) -> (f64, f64, f64) {
+        let r = self.r;
+        let c = &mut self.rows[j];
+        if c.0.is_nan() {
+            let dy = (self.y0 + j) as f64 - self.cy;
             let w = (r * r - dy * dy).max(0.0).sqrt();
-            (dy, w, half_disk(w, r))
-        }));
+            *c = (dy, w, half_disk(w, r));
+        }
+        *c
     }
 
     #[inline]
@@ -131,9 +161,9 @@ impl CircleCoverage {
 
     /// Covered area of pixel (px, py), which must lie in the prepared box.
     #[inline]
-    pub fn pixel(&self, px: usize, py: usize) -> f64 {
+    pub fn pixel(&mut self, px: usize, py: usize) -> f64 {
         let (i, j) = (px - self.x0, py - self.y0);
-        let (c0, c1, r0, r1) = (self.cols[i], self.cols[i + 1], self.rows[j], self.rows[j + 1]);
+        let (c0, c1, r0, r1) = (self.col(i), self.col(i + 1), self.row(j), self.row(j + 1));
         (self.corner(c1, r1) - self.corner(c0, r1) - self.corner(c1, r0) + self.corner(c0, r0)).clamp(0.0, 1.0)
     }
 }
@@ -257,7 +287,7 @@ mod tests {
     #[test]
     fn circle_coverage_equals_the_direct_form() {
         let mut cov = CircleCoverage::default();
-        for (cx, cy, r) in [(3.3, 2.7, 2.1), (10.5, 10.5, 0.4), (20.25, 20.75, 11.3), (7.0, 7.0, 3.0)] {
+        for (cx, cy, r) in [(3.3f64, 2.7f64, 2.1f64), (10.5, 10.5, 0.4), (20.25, 20.75, 11.3), (7.0, 7.0, 3.0)] {
             let bx = ((cx - r).floor() as usize, (cx + r).floor() as usize + 1, (cy - r).floor() as usize, (cy + r).floor() as usize + 1);
             cov.prepare(cx, cy, r, bx);
             for px in bx.0..bx.1 {

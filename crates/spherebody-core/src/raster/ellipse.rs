@@ -15,6 +15,7 @@ pub(crate) struct SphereImage {
     /// Ellipse centre (pixels) and matrix `[exx, exy, eyy]`.
     pub center: DVec2,
     pub e: [f64; 3],
+    inv_e0: f64,
     /// Half extents of the exact bounding box (pixels).
     pub half: DVec2,
     /// Cholesky factor of E (`E = L Lᵀ`, L lower): `[l11, l21, l22]`.
@@ -64,10 +65,11 @@ impl SphereImage {
         let l11 = e[0].sqrt();
         let l21 = e[1] / l11;
         let l22 = (e[2] - l21 * l21).max(0.0).sqrt();
-        Some(SphereImage { c, r, center, e, half: DVec2::new(ixx.sqrt(), iyy.sqrt()), l: [l11, l21, l22], extreme_dv: ixy / ixx.sqrt(), proj })
+        Some(SphereImage { c, r, center, e, inv_e0: 1.0 / e[0], half: DVec2::new(ixx.sqrt(), iyy.sqrt()), l: [l11, l21, l22], extreme_dv: ixy / ixx.sqrt(), proj })
     }
 
     /// Pixel squares `[x0, x1) × [y0, y1)` the image can touch, clipped to the picture.
+    #[inline]
     pub fn pixel_box(&self, width: usize, height: usize) -> Option<(usize, usize, usize, usize)> {
         let clamp = |v: f64, n: usize| v.floor().clamp(0.0, n as f64) as usize;
         let x0 = clamp(self.center.x - self.half.x, width);
@@ -88,16 +90,27 @@ impl SphereImage {
     #[inline]
     pub fn chord(&self, v: f64) -> Option<(f64, f64)> {
         let dv = v - self.center.y;
+        if self.e[1] == 0.0 {
+            // Axes along the image axes (every orthographic circle): half-width
+            // √((1 − e₂ Δv²) / e₀).
+            let h2 = (1.0 - self.e[2] * dv * dv) * self.inv_e0;
+            if h2 < 0.0 {
+                return None;
+            }
+            let h = h2.sqrt();
+            return Some((self.center.x - h, self.center.x + h));
+        }
         let b = self.e[1] * dv;
         let disc = b * b - self.e[0] * (self.e[2] * dv * dv - 1.0);
         if disc < 0.0 {
             return None;
         }
         let root = disc.sqrt();
-        Some((self.center.x + (-b - root) / self.e[0], self.center.x + (-b + root) / self.e[0]))
+        Some((self.center.x + (-b - root) * self.inv_e0, self.center.x + (-b + root) * self.inv_e0))
     }
 
     /// The horizontal extent of the image within the strip `v0 ≤ v ≤ v1`.
+    #[inline]
     pub fn strip_extent(&self, v0: f64, v1: f64) -> Option<(f64, f64)> {
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for v in [v0, v1] {
@@ -184,6 +197,7 @@ impl SphereImage {
         DVec2::new(self.l[0] * du + self.l[1] * dv, self.l[2] * dv)
     }
 
+    #[inline]
     pub fn is_orthographic(&self) -> bool {
         matches!(self.proj, Proj::Ortho { .. })
     }

@@ -118,6 +118,8 @@ pub struct Renderer {
     /// Rank of each image, and of each projected polygon.
     image_rank: Vec<u32>,
     polygon_rank: Vec<u32>,
+    /// Images from the nearest front point to the farthest.
+    near_first: Vec<u32>,
     /// Depth range of the scene, for depth cueing.
     depth_range: (f64, f64),
 }
@@ -188,6 +190,13 @@ impl Renderer {
             self.image_rank[i] = rank as u32;
             self.items.push((Item::Sphere { image: i }, color[i]));
         }
+        self.near_first.clear();
+        self.near_first.extend(0..self.images.len() as u32);
+        let images = &self.images;
+        self.near_first.sort_unstable_by(|&a, &b| {
+            let (a, b) = (&images[a as usize], &images[b as usize]);
+            (a.c.z - a.r).total_cmp(&(b.c.z - b.r))
+        });
         self.projected.clear();
         self.polygon_rank.clear();
         let outer = polygons::outer_edges(scene.polygons);
@@ -231,9 +240,12 @@ impl Renderer {
         }
         self.prepare(cam, scene, style)?;
         let bg = [to_u8(style.background[0]), to_u8(style.background[1]), to_u8(style.background[2]), 255];
-        let word = u32::from_ne_bytes(bg);
-        for px in out.chunks_exact_mut(4) {
-            px.copy_from_slice(&word.to_ne_bytes());
+        out[..4].copy_from_slice(&bg);
+        let mut filled = 4;
+        while filled < out.len() {
+            let n = filled.min(out.len() - filled);
+            out.copy_within(..n, filled);
+            filled += n;
         }
         if mode.is_line_drawing() {
             self.draw_lines(cam, scene, mode, style);
@@ -242,19 +254,40 @@ impl Renderer {
             return Ok(());
         }
         self.frags.reset(cam.width, cam.height);
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU has the features the function is compiled for.
+            unsafe { self.draw_solid_avx2(cam, mode, style, out) };
+            return Ok(());
+        }
+        self.draw_solid(cam, mode, style, out);
+        Ok(())
+    }
+
+    /// The solid modes' work, compiled twice (portable, and AVX2 so the spans vectorise): the
+    /// same IEEE operations in the same order, so both draw the same bytes.
+    #[inline(always)]
+    fn draw_solid(&mut self, cam: &Camera, mode: Mode, style: &Style, out: &mut [u8]) {
         let fill = match mode {
             Mode::Disks => Fill::Constant,
             Mode::ExactDisks => Fill::Exact,
             _ => Fill::Antialiased,
         };
-        for (i, img) in self.images.iter().enumerate() {
-            spheres::draw(&mut self.frags, img, self.image_rank[i], fill, &mut self.cov);
+        // Nearest first, so that most hidden edges are rejected before their coverage is
+        // computed (the image does not depend on the order).
+        for &i in &self.near_first {
+            spheres::draw(&mut self.frags, &self.images[i as usize], self.image_rank[i as usize], fill, &mut self.cov);
         }
         for (p, &rank) in self.projected.iter().zip(&self.polygon_rank) {
             polygons::draw(&mut self.frags, cam, p, rank, mode == Mode::Disks, fill == Fill::Antialiased, &mut self.poly);
         }
         resolve::resolve(self, cam, mode, style, out);
-        Ok(())
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn draw_solid_avx2(&mut self, cam: &Camera, mode: Mode, style: &Style, out: &mut [u8]) {
+        self.draw_solid(cam, mode, style, out)
     }
 
     fn draw_lines(&mut self, cam: &Camera, scene: &Scene, mode: Mode, style: &Style) {
@@ -309,6 +342,7 @@ pub fn render(cam: &Camera, scene: &Scene, mode: Mode, style: &Style) -> Result<
     Ok(out)
 }
 
+#[inline]
 fn to_u8(v: f64) -> u8 {
-    (v.clamp(0.0, 1.0) * 255.0).round() as u8
+    (v.clamp(0.0, 1.0) * 255.0 + 0.5) as u8
 }

@@ -8,6 +8,7 @@ use super::camera::Camera;
 use super::{Item, Mode, Renderer, Style};
 use glam::DVec3;
 
+#[inline(always)]
 pub(super) fn resolve(r: &Renderer, cam: &Camera, mode: Mode, style: &Style, out: &mut [u8]) {
     let w = cam.width;
     let (zn, zf) = r.depth_range;
@@ -53,7 +54,7 @@ pub(super) fn resolve(r: &Renderer, cam: &Camera, mode: Mode, style: &Style, out
             }
             let o = &mut out[i * 4..i * 4 + 3];
             for k in 0..3 {
-                o[k] = (color[k].clamp(0.0, 1.0) * 255.0).round() as u8;
+                o[k] = (color[k] * 255.0 + 0.5) as u8; // `as` saturates: no clamp needed
             }
         }
     }

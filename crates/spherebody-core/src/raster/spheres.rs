@@ -28,6 +28,7 @@ fn centre_span(l: f64, r: f64, x0: usize, x1: usize) -> (usize, usize) {
     }
 }
 
+#[inline(always)]
 pub(crate) fn draw(buf: &mut Fragments, img: &SphereImage, rank: u32, fill: Fill, cov: &mut CircleCoverage) {
     let Some(bx @ (x0, x1, y0, y1)) = img.pixel_box(buf.width, buf.height) else { return };
     let w = buf.width;
@@ -91,9 +92,13 @@ pub(crate) fn draw(buf: &mut Fragments, img: &SphereImage, rank: u32, fill: Fill
             }
         }
         for px in (ca..fa).chain(fb.max(ca)..cb) {
+            // Depth first: an edge behind an opaque fragment costs no coverage.
+            let k = key(img.depth(px as f64 + 0.5, v, false) as f32, rank);
+            if k >= buf.opaque[row + px] {
+                continue;
+            }
             let c = if img.is_orthographic() { cov.pixel(px, py) } else { ellipse_pixel_area(img, px, py) };
             if c > 0.0 {
-                let k = key(img.depth(px as f64 + 0.5, v, false) as f32, rank);
                 if c >= 1.0 {
                     buf.opaque[row + px] = buf.opaque[row + px].min(k);
                 } else {
@@ -106,7 +111,7 @@ pub(crate) fn draw(buf: &mut Fragments, img: &SphereImage, rank: u32, fill: Fill
 
 /// Exact orthographic depth over a span of pixel centres, in f32 so that it vectorises:
 /// z = c_z − √(R² − Δu² − Δv²) / scale.
-#[inline]
+#[inline(always)]
 fn exact_ortho_span(cells: &mut [u64], img: &SphereImage, a: usize, py: usize, rank: u32) {
     let rp = 1.0 / img.l[0];
     let scale = rp / img.r;
@@ -115,7 +120,7 @@ fn exact_ortho_span(cells: &mut [u64], img: &SphereImage, a: usize, py: usize, r
     let u0 = (a as f64 + 0.5 - img.center.x) as f32;
     let (cz, inv) = (img.c.z as f32, (1.0 / scale) as f32);
     for (i, c) in cells.iter_mut().enumerate() {
-        let du = u0 + i as f32;
+        let du = u0 + (i as i32) as f32;
         let h = (base - du * du).max(0.0).sqrt();
         *c = (*c).min(key(cz - h * inv, rank));
     }
