@@ -4,7 +4,8 @@
     spherebody model -o MODEL.json          write the default body (sex, stature, mass options)
     spherebody pose --set JOINT=A,B,C ... -o POSE.json
     spherebody contacts POSE_OR_MOTION [--env FILE] [--other POSE] [--format text|json|csv]
-    spherebody render [POSE] [--mode M] [--view V] [--size WxH] -o OUT.png
+    spherebody render [POSE] [--mode M] [--view V | --camera FILE] [--env FILE] [--window SEGS]
+                      [--highlight SEG=R,G,B] [--size WxH] -o OUT.png|svg|npy
     spherebody demo [-o DIR]                pose the default body, write its world spheres
 
 Bad input prints one line, ``spherebody: error: ...``, and exits with status 2.
@@ -19,7 +20,7 @@ from typing import Sequence
 
 import numpy as np
 
-from ._core import Body, Environment, Error, Motion, Pose, contacts, contacts_over_motion, render, write_png
+from ._core import Body, Environment, Error, Motion, Pose, contacts, contacts_over_motion, render, render_svg, write_png
 from .scenes import SAMPLE_COCKPIT
 from ._files import write_atomic
 
@@ -167,25 +168,56 @@ def cmd_contacts(args: argparse.Namespace) -> int:
     return 0
 
 
+def _color(text: str, what: str) -> tuple[float, float, float]:
+    r, g, b = _numbers(text, 3, what)
+    if not all(0.0 <= v <= 1.0 for v in (r, g, b)):
+        raise UsageError(f"{what}: colour components are 0 to 1, got '{text}'")
+    return (r, g, b)
+
+
 def cmd_render(args: argparse.Namespace) -> int:
+    from .cameras import load_camera
     from .views import view_camera
 
     body = _body(args)
     pose = Pose.load(body, args.pose) if args.pose else body.pose()
-    state = body.forward(pose, level=args.level)
+    state = body.state(level=args.level)
+    window = [w for w in args.window.split(",") if w] if args.window else None
+    state.update(pose, window=window)
     try:
         width, height = (int(v) for v in args.size.lower().split("x"))
     except ValueError:
         raise UsageError(f"--size: expected WIDTHxHEIGHT, got '{args.size}'") from None
-    try:
-        camera = view_camera(state.spheres, args.view, width=width, height=height, perspective=args.perspective)
-    except ValueError as e:
-        raise UsageError(str(e)) from None
-    if not args.output.lower().endswith(".png"):
-        raise UsageError(f"{args.output}: only PNG output so far (SVG comes with the outline mode)")
-    _refuse_overwrite_of_input(args.output, [p for p in (args.pose, args.model) if p])
-    write_png(render(state, camera, mode=args.mode), args.output)
-    print(f"wrote {args.output}")
+    if args.camera:
+        camera = load_camera(args.camera, width, height)
+    else:
+        try:
+            camera = view_camera(state.spheres, args.view, width=width, height=height, perspective=args.perspective)
+        except ValueError as e:
+            raise UsageError(str(e)) from None
+    out = args.output
+    suffix = Path(out).suffix.lower()
+    if suffix not in (".png", ".svg", ".npy"):
+        raise UsageError(f"{out}: expected a .png, .svg or .npy output")
+    highlight = {}
+    for h in args.highlight or []:
+        name, value = _assignment(h, "--highlight")
+        highlight[name] = _color(value, f"--highlight {name}")
+    light = args.mode == "outline" or suffix == ".svg"
+    background = _color(args.background, "--background") if args.background else ((1.0, 1.0, 1.0) if light else (0.0, 0.0, 0.0))
+    options = dict(mode=args.mode, highlight=highlight or None, environment=_environment(args.env), background=background)
+    _refuse_overwrite_of_input(out, [p for p in (args.pose, args.model, args.env, args.camera) if p])
+    if suffix == ".svg":
+        write_atomic(out, render_svg(state, camera, **options))
+    elif suffix == ".npy":
+        import io
+
+        buf = io.BytesIO()
+        np.save(buf, render(state, camera, **options))
+        write_atomic(out, buf.getvalue())
+    else:
+        write_png(render(state, camera, **options), out)
+    print(f"wrote {out}")
     return 0
 
 
@@ -246,16 +278,21 @@ def parser() -> argparse.ArgumentParser:
     con.add_argument("-o", "--output", help="write to this file instead of standard output")
     con.set_defaults(func=cmd_contacts)
 
-    ren = sub.add_parser("render", help="draw a pose to PNG")
+    ren = sub.add_parser("render", help="draw a pose to PNG, SVG or a numpy array")
     ren.add_argument("pose", nargs="?", help="pose JSON file (default: the rest pose)")
     ren.add_argument("--model", help="model JSON file (default: the default body)")
     _add_body_options(ren)
-    ren.add_argument("--mode", choices=("circles", "disks", "exact", "antialiased", "shaded"), default="antialiased")
-    ren.add_argument("--view", default="three-quarter", help="front, back, side, top or three-quarter")
-    ren.add_argument("--perspective", action="store_true", help="perspective camera (default orthographic)")
+    ren.add_argument("--mode", choices=("circles", "disks", "exact", "antialiased", "shaded", "outline"), default="antialiased")
+    ren.add_argument("--view", default="three-quarter", help="front, back, side, top or three-quarter (framed on the body)")
+    ren.add_argument("--perspective", action="store_true", help="perspective camera for --view (default orthographic)")
+    ren.add_argument("--camera", metavar="FILE", help="camera JSON (spherebody.camera: look-at or calibration) instead of --view")
+    ren.add_argument("--env", metavar="FILE", help="environment polygons: OBJ, environment JSON, or 'sample-cockpit'")
+    ren.add_argument("--window", metavar="SEG,...", help="logical window: draw only these segments")
+    ren.add_argument("--highlight", action="append", metavar="SEG=R,G,B", help="draw a segment in a colour (0..1); repeatable")
+    ren.add_argument("--background", metavar="R,G,B", help="background colour (default black; white for outline and SVG)")
     ren.add_argument("--size", default="480x640", help="WIDTHxHEIGHT in pixels")
     ren.add_argument("--level", default="full", help="level of detail: full or coarse")
-    ren.add_argument("-o", "--output", required=True, help="PNG file to write")
+    ren.add_argument("-o", "--output", required=True, help="output: .png, .svg (circles, outline) or .npy (RGBA array)")
     ren.set_defaults(func=cmd_render)
 
     demo = sub.add_parser("demo", help="pose the default body and write its world spheres and a summary")

@@ -35,14 +35,21 @@ impl PyEnvironment {
         Ok(PyEnvironment { polygons: Arc::new(load_environment(&path).py_err()?) })
     }
 
-    /// From `[(name, vertices (n, 3)), ...]`.
+    /// From `[(name, vertices (n, 3)), ...]` or `[(name, vertices, (r, g, b)), ...]`.
     #[staticmethod]
-    fn from_polygons(polygons: Vec<(String, Vec<[f64; 3]>)>) -> PyResult<Self> {
-        let p = polygons
-            .into_iter()
-            .map(|(n, v)| Polygon::new(&n, v.into_iter().map(glam::DVec3::from_array).collect(), None))
-            .collect::<Result<Vec<_>, _>>()
-            .py_err()?;
+    fn from_polygons(polygons: Vec<Bound<'_, PyAny>>) -> PyResult<Self> {
+        let mut p = Vec::with_capacity(polygons.len());
+        for (i, item) in polygons.iter().enumerate() {
+            let bad = || arg_err(format!("polygons[{i}]: expected (name, vertices) or (name, vertices, (r, g, b))"));
+            let t = item.cast::<pyo3::types::PyTuple>().map_err(|_| bad())?;
+            if t.len() != 2 && t.len() != 3 {
+                return Err(bad());
+            }
+            let name: String = t.get_item(0)?.extract().map_err(|_| bad())?;
+            let vertices: Vec<[f64; 3]> = t.get_item(1)?.extract().map_err(|_| bad())?;
+            let color: Option<[f64; 3]> = if t.len() == 3 { Some(t.get_item(2)?.extract().map_err(|_| bad())?) } else { None };
+            p.push(Polygon::new(&name, vertices.into_iter().map(glam::DVec3::from_array).collect(), color).map_err(|e| arg_err(format!("polygons[{i}]: {e}")))?);
+        }
         Ok(PyEnvironment { polygons: Arc::new(p) })
     }
 

@@ -20,8 +20,8 @@ struct Gathered {
     colors: Option<Vec<[f64; 3]>>,
     parts: Option<Vec<u32>>,
     adjacent: Vec<(u32, u32)>,
-    /// (segment name, first sphere, sphere count) of each body's spheres, for highlights.
-    segments: Vec<(String, usize, usize)>,
+    /// Each body's model, sphere level and first sphere, for highlights by segment name.
+    bodies: Vec<(Arc<spherebody_core::model::BodyModel>, usize, usize)>,
     polygons: Arc<Vec<spherebody_core::collide::Polygon>>,
     style: Style,
 }
@@ -36,9 +36,7 @@ fn add_state(g: &mut Gathered, state: &PyState) {
     for j in 0..model.n_joints() {
         g.adjacent.push((part_offset + model.joint_parent[j] as u32, part_offset + model.joint_child[j] as u32));
     }
-    for (s, &(a, b)) in level.segment_range.iter().enumerate() {
-        g.segments.push((model.segment_names[s].clone(), offset + a, b - a));
-    }
+    g.bodies.push((state.model_arc(), st.level(), offset));
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -51,7 +49,7 @@ fn gather<'py>(
     background: [f64; 3],
     near_far: [f64; 2],
 ) -> PyResult<Gathered> {
-    let mut g = Gathered { spheres: Vec::new(), colors: None, parts: None, adjacent: Vec::new(), segments: Vec::new(), polygons: Arc::new(Vec::new()), style: Style { background, near_far, ..Style::default() } };
+    let mut g = Gathered { spheres: Vec::new(), colors: None, parts: None, adjacent: Vec::new(), bodies: Vec::new(), polygons: Arc::new(Vec::new()), style: Style { background, near_far, ..Style::default() } };
     if let Ok(state) = scene.cast::<PyState>() {
         add_state(&mut g, &state.borrow());
     } else if let Ok(list) = scene.cast::<PyList>() {
@@ -84,7 +82,15 @@ fn gather<'py>(
                 }
                 g.style.highlight.push((i, color));
             } else if let Ok(name) = k.extract::<String>() {
-                let found: Vec<(usize, usize)> = g.segments.iter().filter(|s| s.0 == name).map(|s| (s.1, s.2)).collect();
+                let found: Vec<(usize, usize)> = g
+                    .bodies
+                    .iter()
+                    .filter_map(|(m, level, offset)| {
+                        let s = m.segment_names.iter().position(|n| *n == name)?;
+                        let (a, b) = m.levels[*level].segment_range[s];
+                        Some((offset + a, b - a))
+                    })
+                    .collect();
                 if found.is_empty() {
                     return Err(arg_err(format!("highlight: no segment '{name}' in the scene")));
                 }

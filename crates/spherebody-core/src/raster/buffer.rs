@@ -3,7 +3,9 @@
 //! (anti-aliased edges), kept sorted. A key packs the depth (as order-preserving bits of an
 //! f32) above the item's geometric rank, so one integer comparison orders by depth and breaks
 //! ties the same way whatever order the items were drawn in. Only rows' touched ranges are
-//! cleared between frames.
+//! cleared between frames. A pixel with more partial fragments than slots (many small
+//! spheres: toes, fingers far away) keeps the extra ones in an overflow list, so none is lost
+//! and the result still does not depend on drawing order.
 
 pub(crate) const PARTIALS: usize = 3;
 pub(crate) const EMPTY: u64 = u64::MAX;
@@ -34,6 +36,8 @@ pub(crate) struct Fragments {
     pub opaque: Vec<u64>,
     pub count: Vec<u8>,
     pub partial: Vec<[(u64, f32); PARTIALS]>,
+    /// Partial fragments beyond the slots: (pixel, key, coverage).
+    pub overflow: Vec<(u32, u64, f32)>,
     /// Per row, the touched column range [lo, hi).
     pub rows: Vec<(u32, u32)>,
 }
@@ -47,10 +51,12 @@ impl Fragments {
                 opaque: vec![EMPTY; width * height],
                 count: vec![0; width * height],
                 partial: vec![[(EMPTY, 0.0); PARTIALS]; width * height],
+                overflow: Vec::new(),
                 rows: vec![(u32::MAX, 0); height],
             };
             return;
         }
+        self.overflow.clear();
         for (y, r) in self.rows.iter_mut().enumerate() {
             if r.0 < r.1 {
                 let (a, b) = (y * width + r.0 as usize, y * width + r.1 as usize);
@@ -68,7 +74,8 @@ impl Fragments {
         r.1 = r.1.max(x1 as u32);
     }
 
-    /// A partially covering fragment at pixel index `i`.
+    /// A partially covering fragment at pixel index `i`. `count` > PARTIALS marks a pixel
+    /// with overflow entries.
     #[inline]
     pub fn partial(&mut self, i: usize, key: u64, coverage: f32) {
         if key >= self.opaque[i] {
@@ -76,14 +83,20 @@ impl Fragments {
         }
         let n = self.count[i] as usize;
         let slots = &mut self.partial[i];
-        let at = slots[..n].iter().position(|s| key < s.0).unwrap_or(n);
-        if at == PARTIALS {
-            return;
+        let kept = n.min(PARTIALS);
+        let at = slots[..kept].iter().position(|s| key < s.0).unwrap_or(kept);
+        let evicted = if at == PARTIALS {
+            Some((key, coverage))
+        } else {
+            let last = (kept == PARTIALS).then(|| slots[PARTIALS - 1]);
+            slots.copy_within(at..kept.min(PARTIALS - 1), at + 1);
+            slots[at] = (key, coverage);
+            last
+        };
+        if let Some((k, c)) = evicted {
+            self.overflow.push((i as u32, k, c));
         }
-        let end = n.min(PARTIALS - 1);
-        slots.copy_within(at..end, at + 1);
-        slots[at] = (key, coverage);
-        self.count[i] = (n + 1).min(PARTIALS) as u8;
+        self.count[i] = (n + 1).min(255) as u8;
     }
 }
 
@@ -109,10 +122,14 @@ mod tests {
         for (d, c) in [(5.0, 0.1), (1.0, 0.2), (3.0, 0.3), (0.5, 0.4), (9.0, 0.5)] {
             f.partial(0, key(d, 0), c);
         }
-        let got: Vec<f32> = f.partial[0][..f.count[0] as usize].iter().map(|s| key_depth(s.0)).collect();
+        let got: Vec<f32> = f.partial[0].iter().map(|s| key_depth(s.0)).collect();
         assert_eq!(got, vec![0.5, 1.0, 3.0]);
+        let mut rest: Vec<f32> = f.overflow.iter().map(|o| key_depth(o.1)).collect();
+        rest.sort_by(f32::total_cmp);
+        assert_eq!(rest, vec![5.0, 9.0]);
+        assert_eq!(f.count[0], 5);
         f.opaque[0] = key(0.7, 0);
         f.partial(0, key(0.8, 0), 1.0);
-        assert_eq!(f.count[0], 3);
+        assert_eq!(f.count[0], 5, "behind the opaque fragment: dropped");
     }
 }

@@ -115,6 +115,8 @@ pub struct Renderer {
     projected: Vec<ProjectedPolygon>,
     /// By rank: the item and its base colour.
     items: Vec<(Item, [f64; 3])>,
+    /// The part (segment) of the item of each rank (polygons: a part of their own each).
+    part_of_rank: Vec<u32>,
     /// Rank of each image, and of each projected polygon.
     image_rank: Vec<u32>,
     polygon_rank: Vec<u32>,
@@ -197,12 +199,15 @@ impl Renderer {
             let (a, b) = (&images[a as usize], &images[b as usize]);
             (a.c.z - a.r).total_cmp(&(b.c.z - b.r))
         });
+        self.part_of_rank.clear();
+        self.part_of_rank.extend(order.iter().map(|&(_, i)| scene.parts.map_or(i as u32, |p| p[self.sphere_of[i]])));
         self.projected.clear();
         self.polygon_rank.clear();
         let outer = polygons::outer_edges(scene.polygons);
         for (p, outer) in scene.polygons.iter().zip(&outer) {
             if let Some(pp) = ProjectedPolygon::new(cam, p, outer) {
                 self.polygon_rank.push(self.items.len() as u32);
+                self.part_of_rank.push(u32::MAX - self.projected.len() as u32);
                 self.items.push((Item::Polygon { index: self.projected.len() }, p.color.unwrap_or(style.polygon_color)));
                 self.projected.push(pp);
             }

@@ -3,7 +3,7 @@
 //! behind). Grey level by depth (the seed's depth cueing: closer lighter); in the shaded mode,
 //! Lambert lighting from the per-pixel normal (free on a sphere, the plane's on a polygon).
 
-use super::buffer::{key_depth, key_rank, EMPTY};
+use super::buffer::{key_depth, key_rank, EMPTY, PARTIALS};
 use super::camera::Camera;
 use super::{Item, Mode, Renderer, Style};
 use glam::DVec3;
@@ -34,6 +34,10 @@ pub(super) fn resolve(r: &Renderer, cam: &Camera, mode: Mode, style: &Style, out
     };
     let bg = style.background.map(|c| c as f32);
     let f = &r.frags;
+    let mut overflow = f.overflow.clone();
+    overflow.sort_unstable_by(|a, b| (a.0, a.1).cmp(&(b.0, b.1)));
+    let mut next = 0;
+    let mut many: Vec<(u64, f32)> = Vec::new();
     for (py, &(lo, hi)) in f.rows.iter().enumerate() {
         if lo >= hi {
             continue;
@@ -45,13 +49,46 @@ pub(super) fn resolve(r: &Renderer, cam: &Camera, mode: Mode, style: &Style, out
             if opaque == EMPTY && n == 0 {
                 continue;
             }
-            let mut color = if opaque == EMPTY { bg } else { shade(opaque, px, py) };
-            for &(k, a) in f.partial[i][..n].iter().rev() {
-                if k < opaque {
-                    let c = shade(k, px, py);
-                    color = [c[0] * a + color[0] * (1.0 - a), c[1] * a + color[1] * (1.0 - a), c[2] * a + color[2] * (1.0 - a)];
+            let color = if opaque == EMPTY { bg } else { shade(opaque, px, py) };
+            let mut fragments = &f.partial[i][..n.min(PARTIALS)];
+            if n > PARTIALS {
+                // All of this pixel's partial fragments, in key order.
+                many.clear();
+                many.extend_from_slice(fragments);
+                while next < overflow.len() && (overflow[next].0 as usize) < i {
+                    next += 1;
+                }
+                while next < overflow.len() && overflow[next].0 as usize == i {
+                    many.push((overflow[next].1, overflow[next].2));
+                    next += 1;
+                }
+                many.sort_unstable_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+                fragments = &many;
+            }
+            // Front to back. Consecutive partial fragments of one part (a segment's
+            // overlapping spheres along a silhouette) are one surface: their edges nest, so
+            // their union covers the largest of their areas; different parts cover each
+            // other ("over"). Accumulated with premultiplied colour and transmittance.
+            let (mut acc, mut trans) = ([0.0f32; 3], 1.0f32);
+            let mut group: Option<(u32, f32, [f32; 3])> = None; // part, coverage, colour
+            for &(k, a) in fragments.iter().filter(|f| f.0 < opaque) {
+                let part = r.part_of_rank[key_rank(k) as usize];
+                match &mut group {
+                    Some(g) if g.0 == part => g.1 = g.1.max(a),
+                    _ => {
+                        if let Some((_, ga, gc)) = group.take() {
+                            (0..3).for_each(|c| acc[c] += trans * ga * gc[c]);
+                            trans *= 1.0 - ga;
+                        }
+                        group = Some((part, a, shade(k, px, py)));
+                    }
                 }
             }
+            if let Some((_, ga, gc)) = group {
+                (0..3).for_each(|c| acc[c] += trans * ga * gc[c]);
+                trans *= 1.0 - ga;
+            }
+            let color = [acc[0] + trans * color[0], acc[1] + trans * color[1], acc[2] + trans * color[2]];
             let o = &mut out[i * 4..i * 4 + 3];
             for k in 0..3 {
                 o[k] = (color[k] * 255.0 + 0.5) as u8; // `as` saturates: no clamp needed

@@ -1,0 +1,68 @@
+"""Cameras from files (``spherebody.camera`` JSON, see docs/formats.md) and from named views.
+
+A camera file gives either a look-at placement (``eye``, ``target``, optional ``up``) with a
+``fov_deg`` or an ``ortho_height_m``, or a calibration: ``intrinsics`` (``fx, fy, cx, cy``
+or a 3×3 ``K``), ``rotation`` (3×3, camera_from_world: camera x right, y down, z forward) and
+``translation``. The image size comes from the command line.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ._core import ArgumentError, Camera, FileError, ParseError
+
+
+def _numbers(doc: dict, key: str, shape: tuple[int, ...], origin: str) -> np.ndarray:
+    if key not in doc:
+        raise ParseError(f"{origin}: {key}: missing")
+    try:
+        a = np.asarray(doc[key], dtype=float)
+    except (TypeError, ValueError):
+        a = np.zeros(0)
+    if a.shape != shape or not np.all(np.isfinite(a)):
+        raise ParseError(f"{origin}: {key}: expected {'×'.join(map(str, shape))} finite numbers")
+    return a
+
+
+def camera_from_dict(doc: Any, width: int, height: int, origin: str = "camera") -> Camera:
+    if not isinstance(doc, dict) or doc.get("format") != "spherebody.camera" or doc.get("version") != 1:
+        raise ParseError(f'{origin}: expected an object with "format": "spherebody.camera", "version": 1')
+    try:
+        if "look_at" in doc:
+            la = doc["look_at"]
+            if not isinstance(la, dict):
+                raise ParseError(f"{origin}: look_at: expected an object with eye, target (and up)")
+            eye = _numbers(la, "eye", (3,), f"{origin}: look_at")
+            target = _numbers(la, "target", (3,), f"{origin}: look_at")
+            up = _numbers(la, "up", (3,), f"{origin}: look_at") if "up" in la else np.array([0.0, 0.0, 1.0])
+            fov, ortho = doc.get("fov_deg"), doc.get("ortho_height_m")
+            if (fov is None) == (ortho is None):
+                raise ParseError(f"{origin}: give one of fov_deg or ortho_height_m")
+            return Camera.look_at(tuple(eye), tuple(target), up=tuple(up), width=width, height=height, fov_deg=fov, ortho_height_m=ortho)
+        if "intrinsics" in doc:
+            intr = doc["intrinsics"]
+            if isinstance(intr, dict):
+                k = np.array([_numbers(intr, n, (), f"{origin}: intrinsics") for n in ("fx", "fy", "cx", "cy")], dtype=float)
+            else:
+                k = _numbers(doc, "intrinsics", (3, 3), origin)
+            r = _numbers(doc, "rotation", (3, 3), origin)
+            t = _numbers(doc, "translation", (3,), origin)
+            return Camera.from_matrices(k, r.tolist(), tuple(t), width=width, height=height, ortho_scale=doc.get("ortho_scale"))
+    except ArgumentError as e:
+        raise ParseError(f"{origin}: {e}") from None
+    raise ParseError(f"{origin}: expected look_at or intrinsics")
+
+
+def load_camera(path: str | Path, width: int, height: int) -> Camera:
+    try:
+        doc = json.loads(Path(path).read_text())
+    except json.JSONDecodeError as e:
+        raise ParseError(f"{path}:{e.lineno}:{e.colno}: {e.msg}") from None
+    except OSError as e:
+        raise FileError(f"{path}: {e.strerror}") from None
+    return camera_from_dict(doc, width, height, str(path))
