@@ -8,12 +8,12 @@ export VIRTUAL_ENV := $(CURDIR)/$(VENV)
 RUST_SOURCES := $(shell find crates -name '*.rs' -o -name '*.json' -o -name Cargo.toml) Cargo.toml Cargo.lock
 PY_SOURCES   := $(shell find python -name '*.py' -o -name '*.pyi') pyproject.toml
 
-.PHONY: demo test build rust-test py-test bench clean
+.PHONY: demo test build rust-test py-test bench golden clean
 
 $(STAMPS)/venv: constraints.txt
 	@command -v cargo >/dev/null || { echo "cargo not found: install Rust (https://rustup.rs)"; exit 2; }
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/pip install -q --disable-pip-version-check -c constraints.txt maturin numpy pytest hypothesis mujoco python-fcl scipy coal
+	$(BIN)/pip install -q --disable-pip-version-check -c constraints.txt maturin numpy pytest hypothesis mujoco python-fcl scipy coal pillow
 	@mkdir -p $(STAMPS) && touch $@
 
 $(STAMPS)/build: $(STAMPS)/venv $(RUST_SOURCES) $(PY_SOURCES)
@@ -33,9 +33,19 @@ py-test: build
 
 test: build rust-test py-test
 
-bench: build
+# Peers for the display benchmark (not needed by the tests).
+$(STAMPS)/bench-deps: $(STAMPS)/venv
+	$(BIN)/pip install -q --disable-pip-version-check -c constraints.txt skia-python aggdraw moderngl
+	@touch $@
+
+bench: build $(STAMPS)/bench-deps
 	$(BIN)/python bench/fk_bench.py
 	cd bench && ../$(BIN)/python collide_bench.py
+	$(BIN)/python bench/render_bench.py
+
+# Rewrite the golden images of tests/test_golden.py (look at them before committing).
+golden: build
+	$(BIN)/python tests/test_golden.py --update
 
 clean:
 	rm -rf $(VENV) $(STAMPS) target

@@ -78,3 +78,35 @@ def test_demo_writes_spheres_and_a_summary(tmp_path):
 
 def test_unwritable_output_is_a_clear_error(tmp_path):
     one_line_error(run("model", "-o", tmp_path / "missing" / "m.json"), "m.json")
+
+
+def test_render_png_svg_and_array(tmp_path):
+    r = run("render", "--mode", "antialiased", "--view", "front", "--size", "120x160", "-o", tmp_path / "b.png")
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "b.png").read_bytes()[:4] == b"\x89PNG"
+    r = run("render", "--mode", "outline", "--perspective", "--env", "sample-cockpit", "--size", "160x120", "-o", tmp_path / "b.svg")
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "b.svg").read_text().count("<polyline") > 10
+    r = run("render", "--mode", "exact", "--window", "r_upper_arm,r_forearm", "--highlight", "r_forearm=1,0,0", "--size", "60x80", "-o", tmp_path / "w.npy")
+    assert r.returncode == 0, r.stderr
+    img = np.load(tmp_path / "w.npy")
+    assert img.shape == (80, 60, 4) and np.any((img[..., 0] > 0) & (img[..., 1] == 0))
+    cam = {"format": "spherebody.camera", "version": 1, "look_at": {"eye": [3, 0, 1], "target": [0, 0, 1]}, "ortho_height_m": 2.0}
+    (tmp_path / "cam.json").write_text(json.dumps(cam))
+    r = run("render", "--camera", tmp_path / "cam.json", "--size", "40x60", "-o", tmp_path / "c.npy")
+    assert r.returncode == 0, r.stderr
+    front = np.load(tmp_path / "c.npy")
+    assert front[..., 0].max() > 200 and front[0, 0, 0] == 0
+
+
+def test_render_errors_are_one_line(tmp_path):
+    one_line_error(run("render", "--size", "12", "-o", tmp_path / "x.png"), "--size")
+    one_line_error(run("render", "-o", tmp_path / "x.gif"), "expected a .png, .svg or .npy")
+    one_line_error(run("render", "--mode", "shaded", "-o", tmp_path / "x.svg"), "SVG output is for")
+    one_line_error(run("render", "--window", "tail", "-o", tmp_path / "x.png"), "tail")
+    one_line_error(run("render", "--highlight", "r_hand=2,0,0", "-o", tmp_path / "x.png"), "colour components")
+    (tmp_path / "cam.json").write_text('{"format": "spherebody.camera", "version": 1, "look_at": {"eye": [1, 2]}}')
+    one_line_error(run("render", "--camera", tmp_path / "cam.json", "-o", tmp_path / "x.png"), "look_at: eye")
+    (tmp_path / "bad.json").write_text('{"format": ')
+    one_line_error(run("render", "--camera", tmp_path / "bad.json", "-o", tmp_path / "x.png"), "bad.json:1:")
+    assert not (tmp_path / "x.png").exists()

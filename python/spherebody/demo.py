@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from . import rotation
-from ._core import Body, Environment, Pose, State, contacts, contacts_over_motion, display_name, render, write_png
+from ._core import Body, Camera, Environment, Pose, State, contacts, contacts_over_motion, display_name, render, render_svg, write_png
 from .views import view_camera
 from .scenes import SAMPLE_COCKPIT, arms_crossed_pose, seated_pose
 from ._files import write_atomic
@@ -121,9 +121,19 @@ def run(out_dir: Path) -> str:
     still = body.forward(demo_pose(body).set_translation("root", (0.0, 0.0, 0.0)))
     camera = view_camera(still.spheres, "three-quarter", width=360, height=480)
     pictures = []
-    for mode in ("circles", "disks", "exact", "antialiased", "shaded"):
-        write_png(render(still, camera, mode=mode), out_dir / f"demo_{mode}.png")
+    for mode in ("circles", "disks", "exact", "antialiased", "shaded", "outline"):
+        light = (1.0, 1.0, 1.0) if mode == "outline" else (0.0, 0.0, 0.0)
+        write_png(render(still, camera, mode=mode, background=light), out_dir / f"demo_{mode}.png")
         pictures.append(f"demo_{mode}.png")
+    write_atomic(out_dir / "demo_outline.svg", render_svg(still, camera, mode="outline"))
+    pictures.append("demo_outline.svg")
+    # The occupant study scene: seated in the sample cockpit, perspective, hands highlighted.
+    seated = body.forward(seated_pose(body))
+    side = Camera.look_at((0.9, -2.6, 1.5), (0.15, 0.0, 0.6), width=640, height=480, fov_deg=45)
+    cockpit = Environment.load(SAMPLE_COCKPIT)
+    hands = {"l_hand": (1.0, 0.35, 0.2), "r_hand": (1.0, 0.35, 0.2)}
+    write_png(render(seated, side, mode="shaded", environment=cockpit, highlight=hands), out_dir / "demo_cockpit.png")
+    pictures.append("demo_cockpit.png")
     text += "pictures: " + ", ".join(pictures) + f" in {out_dir}\n"
     write_atomic(out_dir / "demo_summary.txt", text)
     return text + f"wrote {out_dir / 'demo_spheres.npz'}, {out_dir / 'demo_pose.json'}, {out_dir / 'demo_summary.txt'}\n"
