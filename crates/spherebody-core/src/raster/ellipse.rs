@@ -28,7 +28,7 @@ pub(crate) struct SphereImage {
 
 #[derive(Clone, Copy, Debug)]
 enum Proj {
-    Ortho { scale: f64 },
+    Ortho { inv_scale: f64 },
     Persp { fx: f64, fy: f64, cx: f64, cy: f64, k: f64 },
 }
 
@@ -38,7 +38,7 @@ impl SphereImage {
         let (center, e, proj) = match cam.projection {
             Projection::Orthographic { scale } => {
                 let rp = r * scale;
-                (DVec2::new(c.x * scale + cam.cx, c.y * scale + cam.cy), [1.0 / (rp * rp), 0.0, 1.0 / (rp * rp)], Proj::Ortho { scale })
+                (DVec2::new(c.x * scale + cam.cx, c.y * scale + cam.cy), [1.0 / (rp * rp), 0.0, 1.0 / (rp * rp)], Proj::Ortho { inv_scale: 1.0 / scale })
             }
             Projection::Perspective { fx, fy } => {
                 if c.z - r <= 1e-9 * c.length().max(1.0) {
@@ -137,8 +137,8 @@ impl SphereImage {
             return self.c.z - self.r;
         }
         match self.proj {
-            Proj::Ortho { scale } => {
-                let (x, y) = ((u - self.center.x) / scale, (v - self.center.y) / scale);
+            Proj::Ortho { inv_scale } => {
+                let (x, y) = ((u - self.center.x) * inv_scale, (v - self.center.y) * inv_scale);
                 self.c.z - (self.r * self.r - x * x - y * y).max(0.0).sqrt()
             }
             Proj::Persp { fx, fy, cx, cy, k } => {
@@ -152,8 +152,8 @@ impl SphereImage {
     /// The visible surface point along the ray through (u, v), camera frame (rim outside).
     pub fn surface_point(&self, u: f64, v: f64) -> DVec3 {
         match self.proj {
-            Proj::Ortho { scale } => {
-                let (x, y) = ((u - self.center.x) / scale, (v - self.center.y) / scale);
+            Proj::Ortho { inv_scale } => {
+                let (x, y) = ((u - self.center.x) * inv_scale, (v - self.center.y) * inv_scale);
                 let rho = (x * x + y * y).sqrt();
                 let (x, y) = if rho > self.r { (x * self.r / rho, y * self.r / rho) } else { (x, y) };
                 DVec3::new(self.c.x + x, self.c.y + y, self.depth(u, v, false))

@@ -89,10 +89,9 @@ pub(super) fn resolve(r: &Renderer, cam: &Camera, mode: Mode, style: &Style, out
                 trans *= 1.0 - ga;
             }
             let color = [acc[0] + trans * color[0], acc[1] + trans * color[1], acc[2] + trans * color[2]];
-            let o = &mut out[i * 4..i * 4 + 3];
-            for k in 0..3 {
-                o[k] = (color[k] * 255.0 + 0.5) as u8; // `as` saturates: no clamp needed
-            }
+            // `as` saturates: no clamp needed.
+            let px = [(color[0] * 255.0 + 0.5) as u8, (color[1] * 255.0 + 0.5) as u8, (color[2] * 255.0 + 0.5) as u8, 255];
+            out[i * 4..i * 4 + 4].copy_from_slice(&px);
         }
     }
 }
