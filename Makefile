@@ -14,6 +14,7 @@ $(STAMPS)/venv: constraints.txt
 	@command -v cargo >/dev/null || { echo "cargo not found: install Rust (https://rustup.rs)"; exit 2; }
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install -q --disable-pip-version-check -c constraints.txt maturin numpy pytest hypothesis mujoco python-fcl scipy coal pillow
+	$(BIN)/pip install -q --disable-pip-version-check --no-deps -c constraints.txt pybvh
 	@mkdir -p $(STAMPS) && touch $@
 
 $(STAMPS)/build: $(STAMPS)/venv $(RUST_SOURCES) $(PY_SOURCES)
@@ -35,13 +36,14 @@ test: build rust-test py-test
 
 # Peers for the display benchmark (not needed by the tests).
 $(STAMPS)/bench-deps: $(STAMPS)/venv
-	$(BIN)/pip install -q --disable-pip-version-check -c constraints.txt skia-python aggdraw moderngl
+	$(BIN)/pip install -q --disable-pip-version-check -c constraints.txt skia-python aggdraw moderngl bvhio
 	@touch $@
 
 bench: build $(STAMPS)/bench-deps
 	$(BIN)/python bench/fk_bench.py
 	cd bench && ../$(BIN)/python collide_bench.py
 	$(BIN)/python bench/render_bench.py
+	$(BIN)/python bench/bvh_bench.py
 
 # Rewrite the golden images of tests/test_golden.py (look at them before committing).
 golden: build

@@ -6,6 +6,7 @@
     spherebody contacts POSE_OR_MOTION [--env FILE] [--other POSE] [--format text|json|csv]
     spherebody render [POSE] [--mode M] [--view V | --camera FILE] [--env FILE] [--window SEGS]
                       [--highlight SEG=R,G,B] [--size WxH] -o OUT.png|svg|npy
+    spherebody capture FILE.bvh             import a capture file and summarise it
     spherebody demo [-o DIR]                pose the default body, write its world spheres
 
 Bad input prints one line, ``spherebody: error: ...``, and exits with status 2.
@@ -221,6 +222,25 @@ def cmd_render(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_capture(args: argparse.Namespace) -> int:
+    from ._core import Capture
+
+    c = Capture.load_bvh(args.file, frames_mismatch_ok=args.frames_mismatch_ok)
+    scale, unit = c.guess_units()
+    rate = 1.0 / c.frame_time_s
+    print(f"{args.file}: BVH, {c.n_joints} joints, {c.values.shape[1]} channels, {c.n_frames} frames at {rate:.1f} Hz ({c.n_frames * c.frame_time_s:.2f} s)")
+    print(f"units: {unit} (guessed from the rest skeleton: {scale:g} m per unit)")
+    names, parents = c.joint_names, c.parents
+    for j, (name, ch) in enumerate(zip(names, c.channels)):
+        depth, p = 0, parents[j]
+        while p >= 0:
+            depth, p = depth + 1, parents[p]
+        print(f"  {'  ' * depth}{name}  [{' '.join(ch)}]")
+    for w in c.warnings:
+        print(f"warning: {w}")
+    return 0
+
+
 def cmd_demo(args: argparse.Namespace) -> int:
     from .demo import run
 
@@ -294,6 +314,11 @@ def parser() -> argparse.ArgumentParser:
     ren.add_argument("--level", default="full", help="level of detail: full or coarse")
     ren.add_argument("-o", "--output", required=True, help="output: .png, .svg (circles, outline) or .npy (RGBA array)")
     ren.set_defaults(func=cmd_render)
+
+    cap = sub.add_parser("capture", help="import a motion capture file (BVH) and summarise it")
+    cap.add_argument("file", help="BVH file")
+    cap.add_argument("--frames-mismatch-ok", action="store_true", help="accept a Frames: count that disagrees with the data (warn)")
+    cap.set_defaults(func=cmd_capture)
 
     demo = sub.add_parser("demo", help="pose the default body and write its world spheres and a summary")
     demo.add_argument("-o", "--output", default="out/demo", help="output folder (default out/demo)")

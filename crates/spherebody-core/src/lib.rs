@@ -6,6 +6,7 @@
 
 pub mod anthro;
 pub mod batch;
+pub mod capture;
 pub mod collide;
 pub mod error;
 pub mod io;

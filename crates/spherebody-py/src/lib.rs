@@ -2,6 +2,7 @@
 //! error mapping). All computation happens in the core.
 
 mod batch;
+mod capture;
 mod body;
 mod collide;
 mod convert;
@@ -24,6 +25,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<batch::PyBatchResult>()?;
     m.add_class::<collide::PyEnvironment>()?;
     m.add_class::<motion::PyMotion>()?;
+    m.add_class::<capture::PyCapture>()?;
     m.add_class::<raster::PyCamera>()?;
     m.add_function(wrap_pyfunction!(render::render, m)?)?;
     m.add_function(wrap_pyfunction!(render::render_svg, m)?)?;

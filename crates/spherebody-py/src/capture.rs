@@ -1,0 +1,116 @@
+//! `spherebody.Capture`: a motion capture file's skeleton and channel values as arrays
+//! (BVH now), with forward kinematics of the file's own skeleton.
+
+use crate::convert::array;
+use crate::errors::IntoPy;
+use pyo3::prelude::*;
+use spherebody_core::capture::bvh::{load_bvh, parse_bvh, write_bvh, BvhOptions};
+use spherebody_core::capture::Capture;
+use spherebody_core::io::files::write_atomic;
+use std::path::PathBuf;
+
+#[pyclass(name = "Capture", module = "spherebody._core", frozen)]
+pub struct PyCapture {
+    pub capture: Capture,
+}
+
+#[pymethods]
+impl PyCapture {
+    /// Reads a BVH file. A `Frames:` count that disagrees with the data is an error unless
+    /// `frames_mismatch_ok` (then a warning in `warnings`).
+    #[staticmethod]
+    #[pyo3(signature = (path, *, frames_mismatch_ok = false))]
+    fn load_bvh(py: Python<'_>, path: PathBuf, frames_mismatch_ok: bool) -> PyResult<Self> {
+        let capture = py.detach(|| load_bvh(&path, BvhOptions { frames_mismatch_ok })).py_err()?;
+        Ok(PyCapture { capture })
+    }
+
+    /// Parses BVH text; `origin` names it in errors.
+    #[staticmethod]
+    #[pyo3(signature = (text, *, origin = "<text>", frames_mismatch_ok = false))]
+    fn from_bvh_text(text: &str, origin: &str, frames_mismatch_ok: bool) -> PyResult<Self> {
+        Ok(PyCapture { capture: parse_bvh(text, origin, BvhOptions { frames_mismatch_ok }).py_err()? })
+    }
+
+    /// BVH text of this capture (reads back to the same skeleton and values).
+    fn to_bvh(&self) -> String {
+        write_bvh(&self.capture)
+    }
+
+    /// Writes BVH atomically.
+    fn save_bvh(&self, path: PathBuf) -> PyResult<()> {
+        write_atomic(&path, &write_bvh(&self.capture)).py_err()
+    }
+
+    #[getter]
+    fn joint_names(&self) -> Vec<String> {
+        self.capture.skeleton.names.clone()
+    }
+    /// Parent index of each joint, −1 for a root.
+    #[getter]
+    fn parents(&self) -> Vec<i64> {
+        self.capture.skeleton.parent.iter().map(|p| p.map_or(-1, |p| p as i64)).collect()
+    }
+    /// (J, 3) rest offsets, file units.
+    #[getter]
+    fn offsets<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let sk = &self.capture.skeleton;
+        array(py, sk.offset.iter().flat_map(|o| o.to_array()).collect(), &[sk.n_joints(), 3])
+    }
+    /// Channel names per joint, in file order.
+    #[getter]
+    fn channels(&self) -> Vec<Vec<&'static str>> {
+        self.capture.skeleton.channels.iter().map(|c| c.iter().map(|c| c.name()).collect()).collect()
+    }
+    /// Column of each joint's first channel in `values`.
+    #[getter]
+    fn channel_start(&self) -> Vec<usize> {
+        self.capture.skeleton.channel_start.clone()
+    }
+    /// End sites as (joint index, (3,) offset).
+    #[getter]
+    fn end_sites(&self) -> Vec<(usize, [f64; 3])> {
+        self.capture.skeleton.end_sites.iter().map(|(j, o)| (*j, o.to_array())).collect()
+    }
+    #[getter]
+    fn frame_time_s(&self) -> f64 {
+        self.capture.frame_time_s
+    }
+    #[getter]
+    fn n_frames(&self) -> usize {
+        self.capture.n_frames
+    }
+    #[getter]
+    fn n_joints(&self) -> usize {
+        self.capture.skeleton.n_joints()
+    }
+    /// (N, C) channel values: degrees for rotations, file units for positions.
+    #[getter]
+    fn values<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        array(py, self.capture.values.clone(), &[self.capture.n_frames, self.capture.skeleton.n_channels()])
+    }
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.capture.warnings.clone()
+    }
+
+    /// Metres per file unit guessed from the rest skeleton's size, and the unit's name.
+    fn guess_units(&self) -> (f64, &'static str) {
+        self.capture.guess_units()
+    }
+
+    /// (N, J, 3) joint world positions by the file skeleton's own forward kinematics
+    /// (translation = offset + position channels; rotations composed in listed order), times
+    /// `scale`.
+    #[pyo3(signature = (scale = 1.0))]
+    fn positions<'py>(&self, py: Python<'py>, scale: f64) -> PyResult<Bound<'py, PyAny>> {
+        let c = &self.capture;
+        let data = py.detach(|| c.positions(scale));
+        array(py, data, &[c.n_frames, c.skeleton.n_joints(), 3])
+    }
+
+    fn __repr__(&self) -> String {
+        let c = &self.capture;
+        format!("Capture({} joints, {} channels, {} frames at {:.6} s)", c.skeleton.n_joints(), c.skeleton.n_channels(), c.n_frames, c.frame_time_s)
+    }
+}
