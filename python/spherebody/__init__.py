@@ -14,6 +14,7 @@ The model (:class:`Body`) is static; a :class:`Pose` holds what changes per fram
 
 from . import rotation
 from ._core import (
+    Animation,
     ArgumentError,
     BatchResult,
     Body,
@@ -43,6 +44,7 @@ from ._core import (
 from .scenes import SAMPLE_COCKPIT, arms_crossed_pose, seated_pose
 
 __all__ = [
+    "Animation",
     "SAMPLE_COCKPIT",
     "arms_crossed_pose",
     "contacts",

@@ -6,7 +6,7 @@
     spherebody contacts POSE_OR_MOTION [--env FILE] [--other POSE] [--format text|json|csv]
     spherebody render [POSE] [--mode M] [--view V | --camera FILE] [--env FILE] [--window SEGS]
                       [--highlight SEG=R,G,B] [--size WxH] -o OUT.png|svg|npy
-    spherebody capture FILE.bvh             import a capture file and summarise it
+    spherebody capture FILE.bvh | FILE.amc --asf FILE.asf   import a capture and summarise it
     spherebody demo [-o DIR]                pose the default body, write its world spheres
 
 Bad input prints one line, ``spherebody: error: ...``, and exits with status 2.
@@ -223,21 +223,30 @@ def cmd_render(args: argparse.Namespace) -> int:
 
 
 def cmd_capture(args: argparse.Namespace) -> int:
-    from ._core import Capture
+    from ._core import Animation, Capture
 
-    c = Capture.load_bvh(args.file, frames_mismatch_ok=args.frames_mismatch_ok)
-    scale, unit = c.guess_units()
-    rate = 1.0 / c.frame_time_s
-    print(f"{args.file}: BVH, {c.n_joints} joints, {c.values.shape[1]} channels, {c.n_frames} frames at {rate:.1f} Hz ({c.n_frames * c.frame_time_s:.2f} s)")
-    print(f"units: {unit} (guessed from the rest skeleton: {scale:g} m per unit)")
-    names, parents = c.joint_names, c.parents
-    for j, (name, ch) in enumerate(zip(names, c.channels)):
+    path = Path(args.file)
+    if path.suffix.lower() == ".amc":
+        if not args.asf:
+            raise UsageError(f"{path}: an AMC motion needs its skeleton: --asf FILE.asf")
+        anim = Animation.load_asf_amc(args.asf, path, fps=args.fps)
+        kind, channels, unit = "ASF/AMC", None, f"{anim.metres_per_unit:g} m per unit (from :units)"
+    else:
+        c = Capture.load_bvh(path, frames_mismatch_ok=args.frames_mismatch_ok)
+        anim = Animation.load_bvh(path, frames_mismatch_ok=args.frames_mismatch_ok)
+        scale, name = c.guess_units()
+        kind, channels, unit = "BVH", c.channels, f"{name} ({scale:g} m per unit, guessed from the rest skeleton)"
+        for w in c.warnings:
+            print(f"warning: {w}")
+    rate = 1.0 / anim.frame_time_s
+    print(f"{path}: {kind}, {anim.n_joints} joints, {anim.n_frames} frames at {rate:.1f} Hz ({anim.n_frames * anim.frame_time_s:.2f} s)")
+    print(f"units: {unit}")
+    parents = anim.parents
+    for j, name in enumerate(anim.joint_names):
         depth, p = 0, parents[j]
         while p >= 0:
             depth, p = depth + 1, parents[p]
-        print(f"  {'  ' * depth}{name}  [{' '.join(ch)}]")
-    for w in c.warnings:
-        print(f"warning: {w}")
+        print(f"  {'  ' * depth}{name}" + (f"  [{' '.join(channels[j])}]" if channels else ""))
     return 0
 
 
@@ -315,8 +324,10 @@ def parser() -> argparse.ArgumentParser:
     ren.add_argument("-o", "--output", required=True, help="output: .png, .svg (circles, outline) or .npy (RGBA array)")
     ren.set_defaults(func=cmd_render)
 
-    cap = sub.add_parser("capture", help="import a motion capture file (BVH) and summarise it")
-    cap.add_argument("file", help="BVH file")
+    cap = sub.add_parser("capture", help="import a motion capture file (BVH, ASF/AMC) and summarise it")
+    cap.add_argument("file", help="BVH file, or AMC file with --asf")
+    cap.add_argument("--asf", metavar="FILE", help="the ASF skeleton of an AMC motion")
+    cap.add_argument("--fps", type=float, default=120.0, help="AMC frame rate (not stored in the file; CMU: 120)")
     cap.add_argument("--frames-mismatch-ok", action="store_true", help="accept a Frames: count that disagrees with the data (warn)")
     cap.set_defaults(func=cmd_capture)
 

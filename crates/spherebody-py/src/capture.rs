@@ -114,3 +114,102 @@ impl PyCapture {
         format!("Capture({} joints, {} channels, {} frames at {:.6} s)", c.skeleton.n_joints(), c.skeleton.n_channels(), c.n_frames, c.frame_time_s)
     }
 }
+
+/// `spherebody.Animation`: any importer's result in one form — a joint tree with rest
+/// offsets and per-frame local rotations and translations.
+#[pyclass(name = "Animation", module = "spherebody._core", frozen)]
+pub struct PyAnimation {
+    pub anim: spherebody_core::capture::animation::Animation,
+}
+
+fn read(path: &std::path::Path) -> PyResult<String> {
+    let bytes = std::fs::read(path).map_err(|e| spherebody_core::Error::Io { path: path.display().to_string(), message: format!("cannot read: {e}") }).py_err()?;
+    Ok(String::from_utf8_lossy(&bytes).into_owned())
+}
+
+#[pymethods]
+impl PyAnimation {
+    /// A BVH file; `metres_per_unit` None guesses from the skeleton's size.
+    #[staticmethod]
+    #[pyo3(signature = (path, *, metres_per_unit = None, frames_mismatch_ok = false))]
+    fn load_bvh(py: Python<'_>, path: PathBuf, metres_per_unit: Option<f64>, frames_mismatch_ok: bool) -> PyResult<Self> {
+        let c = py.detach(|| load_bvh(&path, BvhOptions { frames_mismatch_ok })).py_err()?;
+        let scale = metres_per_unit.unwrap_or_else(|| c.guess_units().0);
+        Ok(PyAnimation { anim: spherebody_core::capture::animation::Animation::from_capture(&c, scale) })
+    }
+
+    /// An ASF skeleton and an AMC motion on it; AMC stores no rate (CMU captures at 120 Hz).
+    #[staticmethod]
+    #[pyo3(signature = (asf, amc, *, fps = 120.0))]
+    fn load_asf_amc(py: Python<'_>, asf: PathBuf, amc: PathBuf, fps: f64) -> PyResult<Self> {
+        if !(fps.is_finite() && fps > 0.0) {
+            return Err(crate::errors::arg_err(format!("fps {fps}: expected > 0")));
+        }
+        let (asf_text, amc_text) = (read(&asf)?, read(&amc)?);
+        let anim = py
+            .detach(|| {
+                let sk = spherebody_core::capture::asf::parse_asf(&asf_text, &asf.display().to_string())?;
+                spherebody_core::capture::asf::parse_amc(&sk, &amc_text, &amc.display().to_string(), 1.0 / fps)
+            })
+            .py_err()?;
+        Ok(PyAnimation { anim })
+    }
+
+    #[getter]
+    fn joint_names(&self) -> Vec<String> {
+        self.anim.names.clone()
+    }
+    #[getter]
+    fn parents(&self) -> Vec<i64> {
+        self.anim.parent.iter().map(|p| p.map_or(-1, |p| p as i64)).collect()
+    }
+    /// (J, 3) rest offsets from the parent, metres.
+    #[getter]
+    fn offsets<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let s = self.anim.metres_per_unit;
+        array(py, self.anim.offset.iter().flat_map(|o| (*o * s).to_array()).collect(), &[self.anim.n_joints(), 3])
+    }
+    /// End sites as (joint index, (3,) offset in metres); their positions follow the joints'.
+    #[getter]
+    fn end_sites(&self) -> Vec<(usize, [f64; 3])> {
+        self.anim.end_sites.iter().map(|(j, o)| (*j, (*o * self.anim.metres_per_unit).to_array())).collect()
+    }
+    #[getter]
+    fn metres_per_unit(&self) -> f64 {
+        self.anim.metres_per_unit
+    }
+    #[getter]
+    fn frame_time_s(&self) -> f64 {
+        self.anim.frame_time_s
+    }
+    #[getter]
+    fn n_frames(&self) -> usize {
+        self.anim.n_frames
+    }
+    #[getter]
+    fn n_joints(&self) -> usize {
+        self.anim.n_joints()
+    }
+    /// (N, J, 4) local rotations, scalar first.
+    #[getter]
+    fn rotations_wxyz<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let d = self.anim.rotations.iter().flat_map(|q| [q.w, q.x, q.y, q.z]).collect();
+        array(py, d, &[self.anim.n_frames, self.anim.n_joints(), 4])
+    }
+    /// (N, J, 3) local translations (offset plus any position channels), metres.
+    #[getter]
+    fn translations<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let s = self.anim.metres_per_unit;
+        array(py, self.anim.translations.iter().flat_map(|t| (*t * s).to_array()).collect(), &[self.anim.n_frames, self.anim.n_joints(), 3])
+    }
+    /// (N, J + E, 3) world positions in metres: the joints, then the end sites.
+    fn positions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let a = &self.anim;
+        let d = py.detach(|| a.positions());
+        array(py, d, &[a.n_frames, a.n_joints() + a.end_sites.len(), 3])
+    }
+
+    fn __repr__(&self) -> String {
+        format!("Animation({} joints, {} frames at {:.6} s, {} m per unit)", self.anim.n_joints(), self.anim.n_frames, self.anim.frame_time_s, self.anim.metres_per_unit)
+    }
+}

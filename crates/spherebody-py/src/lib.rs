@@ -26,6 +26,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<collide::PyEnvironment>()?;
     m.add_class::<motion::PyMotion>()?;
     m.add_class::<capture::PyCapture>()?;
+    m.add_class::<capture::PyAnimation>()?;
     m.add_class::<raster::PyCamera>()?;
     m.add_function(wrap_pyfunction!(render::render, m)?)?;
     m.add_function(wrap_pyfunction!(render::render_svg, m)?)?;

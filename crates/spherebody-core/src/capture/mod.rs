@@ -3,6 +3,8 @@
 //! channel values, kept in the file's own units and conventions so nothing is lost. Forward
 //! kinematics of the skeleton gives joint world positions and orientations for every frame.
 
+pub mod animation;
+pub mod asf;
 pub mod bvh;
 
 use glam::{DMat3, DVec3};
