@@ -15,7 +15,7 @@ os.environ.setdefault("RAYON_NUM_THREADS", "1")
 
 import spherebody as sb
 
-CORPUS = Path(__file__).resolve().parents[2] / "shared" / "corpus" / "bvh"
+CORPUS = Path(os.environ.get("SPHEREBODY_CORPUS", Path(__file__).resolve().parents[2] / "shared" / "corpus")) / "bvh"
 FILES = ["cmu_01_01.bvh", "pirouette.bvh", "mae_wave/ko_wave1.bvh"]
 
 

@@ -15,6 +15,13 @@ import spherebody as sb
 
 sys.path.insert(0, str(Path(__file__).parent))
 
+
+def corpus_dir() -> Path:
+    """The shared real-data corpus: $SPHEREBODY_CORPUS, else ../shared/corpus beside the
+    repository. Missing data fails the tests that need it (never a silent skip)."""
+    env = os.environ.get("SPHEREBODY_CORPUS")
+    return Path(env) if env else Path(__file__).resolve().parents[2] / "shared" / "corpus"
+
 settings.register_profile("project", max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "project"))
 

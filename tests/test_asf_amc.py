@@ -13,8 +13,10 @@ import numpy as np
 import pytest
 
 import spherebody as sb
+from conftest import corpus_dir
 
-CORPUS = Path(__file__).resolve().parents[2] / "shared" / "corpus"
+CORPUS = corpus_dir()
+assert CORPUS.is_dir(), f"the shared corpus is missing at {CORPUS} (set SPHEREBODY_CORPUS)"
 ASF = CORPUS / "asfamc"
 TAKES = [("pirouette.asf", "pirouette.amc", 591), ("charleston.asf", "charleston1.amc", 506), ("backflip.asf", "backflip.amc", 247)]
 BIN = Path(sys.executable).parent / "spherebody"

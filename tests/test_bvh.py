@@ -13,8 +13,10 @@ import numpy as np
 import pytest
 
 import spherebody as sb
+from conftest import corpus_dir
 
-CORPUS = Path(__file__).resolve().parents[2] / "shared" / "corpus"
+CORPUS = corpus_dir()
+assert CORPUS.is_dir(), f"the shared corpus is missing at {CORPUS} (set SPHEREBODY_CORPUS)"
 BVH_FILES = sorted((CORPUS / "bvh").rglob("*.bvh"))
 BIN = Path(sys.executable).parent / "spherebody"
 
