@@ -209,6 +209,13 @@ impl PyAnimation {
         array(py, d, &[a.n_frames, a.n_joints() + a.end_sites.len(), 3])
     }
 
+    /// (N, J, 4) world rotations of the joints, scalar first.
+    fn world_rotations_wxyz<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let a = &self.anim;
+        let q = py.detach(|| a.world_rotations());
+        array(py, q.iter().flat_map(|q| [q.w, q.x, q.y, q.z]).collect(), &[a.n_frames, a.n_joints(), 4])
+    }
+
     fn __repr__(&self) -> String {
         format!("Animation({} joints, {} frames at {:.6} s, {} m per unit)", self.anim.n_joints(), self.anim.n_frames, self.anim.frame_time_s, self.anim.metres_per_unit)
     }

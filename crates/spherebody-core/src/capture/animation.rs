@@ -63,6 +63,22 @@ impl Animation {
         out
     }
 
+    /// World rotations of every joint for every frame, `n_frames × n_joints`.
+    pub fn world_rotations(&self) -> Vec<DQuat> {
+        let nj = self.n_joints();
+        let mut out = vec![DQuat::IDENTITY; self.n_frames * nj];
+        out.par_chunks_mut(nj.max(1)).enumerate().for_each_init(
+            || vec![(DQuat::IDENTITY, DVec3::ZERO); nj],
+            |world, (f, chunk)| {
+                self.frame_world(f, world);
+                for (q, w) in chunk.iter_mut().zip(world.iter()) {
+                    *q = w.0;
+                }
+            },
+        );
+        out
+    }
+
     /// A BVH capture in this form, with a metres-per-unit scale.
     pub fn from_capture(c: &Capture, metres_per_unit: f64) -> Animation {
         let sk = &c.skeleton;

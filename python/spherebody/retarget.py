@@ -1,0 +1,250 @@
+"""Imported motion onto the sphere body, by segment orientation in the world.
+
+For each body segment a rig map names the capture joint that drives it and two capture points
+(a joint or ``END:joint``, the end site after it) that give the segment's direction in the
+capture's rest skeleton. The capture world is turned into the body's (x forward, y left, z up)
+from the rest skeleton itself (up along the spine, left from the right hip to the left), so
+y-up, z-up and mirrored camera spaces all work. Rest poses differ (T-pose, A-pose, bent
+forearms): each segment gets the smallest rotation that takes the capture's rest direction to
+the body's, and then follows the capture joint's world rotation from there, twist included —
+Euler numbers are never copied. The root follows the hips, scaled by the ratio of leg lengths,
+ the lowest the soles get over the take
+is put on the floor. Everything is vectorised over frames;
+the loops run over the ~20 segments only.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ._core import Animation, Body, BatchResult
+from .rotation import quat_from_matrix, quat_to_matrix
+
+_SIDES = ("l", "r")
+
+# segment: (driving joint, direction from, direction to). "{L}"/"{l}" expand per side.
+RIGS: dict[str, dict[str, tuple[str, str, str]]] = {
+    "cmu-asf": {
+        "pelvis": ("root", "root", "lowerneck"),
+        "abdomen": ("lowerback", "lowerback", "upperback"),
+        "thorax": ("thorax", "upperback", "lowerneck"),
+        "neck": ("lowerneck", "lowerneck", "upperneck"),
+        "head": ("head", "head", "END:head"),
+        "{s}_clavicle": ("{s}clavicle", "{s}clavicle", "{s}humerus"),
+        "{s}_upper_arm": ("{s}humerus", "{s}humerus", "{s}radius"),
+        "{s}_forearm": ("{s}radius", "{s}radius", "{s}wrist"),
+        "{s}_hand": ("{s}hand", "{s}hand", "END:{s}fingers"),
+        "{s}_thigh": ("{s}femur", "{s}femur", "{s}tibia"),
+        "{s}_shank": ("{s}tibia", "{s}tibia", "{s}foot"),
+        "{s}_foot": ("{s}foot", "{s}foot", "END:{s}toes"),
+    },
+    "cmu-bvh": {
+        "pelvis": ("Hips", "Hips", "Spine1"),
+        "abdomen": ("LowerBack", "LowerBack", "Spine"),
+        "thorax": ("Spine", "Spine", "Spine1"),
+        "neck": ("Neck", "Neck", "Neck1"),
+        "head": ("Neck1", "Neck1", "END:Head"),
+        "{s}_clavicle": ("{S}Shoulder", "{S}Shoulder", "{S}Arm"),
+        "{s}_upper_arm": ("{S}Arm", "{S}Arm", "{S}ForeArm"),
+        "{s}_forearm": ("{S}ForeArm", "{S}ForeArm", "{S}Hand"),
+        "{s}_hand": ("{S}Hand", "{S}Hand", "{s_}Fingers"),
+        "{s}_thigh": ("{S}UpLeg", "{S}UpLeg", "{S}Leg"),
+        "{s}_shank": ("{S}Leg", "{S}Leg", "{S}Foot"),
+        "{s}_foot": ("{S}Foot", "{S}Foot", "{S}ToeBase"),
+    },
+    "poser": {
+        "pelvis": ("hip", "hip", "neck"),
+        "abdomen": ("abdomen", "abdomen", "chest"),
+        "thorax": ("chest", "chest", "neck"),
+        "neck": ("neck", "neck", "END:neck"),
+        "head": ("neck", "neck", "END:neck"),
+        "{s}_clavicle": ("{s}collar", "{s}collar", "{s}shldr"),
+        "{s}_upper_arm": ("{s}shldr", "{s}shldr", "{s}forearm"),
+        "{s}_forearm": ("{s}forearm", "{s}forearm", "{s}hand"),
+        "{s}_hand": ("{s}hand", "{s}hand", "END:{s}hand"),
+        "{s}_thigh": ("{s}thigh", "{s}thigh", "{s}shin"),
+        "{s}_shank": ("{s}shin", "{s}shin", "{s}foot"),
+        "{s}_foot": ("{s}foot", "{s}foot", "END:{s}foot"),
+    },
+    "openni": {
+        "pelvis": ("TORSO#", "TORSO#", "NECK#"),
+        "thorax": ("TN", "TORSO#", "NECK#"),
+        "neck": ("NECK#", "NECK#", "HEAD"),
+        "head": ("HEAD", "NECK#", "HEAD"),
+        "{s}_clavicle": ("T{SH}S", "T{SH}S", "{SIDE}_SHOULDER#"),
+        "{s}_upper_arm": ("{SIDE}_SHOULDER#", "{SIDE}_SHOULDER#", "{SIDE}_ELBOW"),
+        "{s}_forearm": ("{SIDE}_ELBOW", "{SIDE}_ELBOW", "{SIDE}_HAND"),
+        "{s}_hand": ("{SIDE}_HAND", "{SIDE}_ELBOW", "{SIDE}_HAND"),
+        "{s}_thigh": ("{SIDE}_HIP#", "{SIDE}_HIP#", "{SIDE}_KNEE"),
+        "{s}_shank": ("{SIDE}_KNEE", "{SIDE}_KNEE", "{SIDE}_FOOT"),
+        "{s}_foot": ("{SIDE}_FOOT", "{SIDE}_KNEE", "{SIDE}_FOOT"),
+    },
+}
+_SIDE_WORDS = {"l": dict(s="l", s_="L", S="Left", SIDE="LEFT", SH="L"), "r": dict(s="r", s_="R", S="Right", SIDE="RIGHT", SH="R")}
+
+
+def rig_map(rig: str) -> dict[str, tuple[str, str, str]]:
+    """The per-segment map of a built-in rig, with sides expanded."""
+    out = {}
+    for seg, entry in RIGS[rig].items():
+        if "{s}" in seg:
+            for side in _SIDES:
+                words = _SIDE_WORDS[side]
+                out[seg.format(**words)] = tuple(e.format(**words) for e in entry)
+        else:
+            out[seg] = entry
+    return out
+
+
+def _points(anim: Animation) -> dict[str, int]:
+    names = {n: i for i, n in enumerate(anim.joint_names)}
+    for e, (j, _) in enumerate(anim.end_sites):
+        names.setdefault(f"END:{anim.joint_names[j]}", anim.n_joints + e)
+    return names
+
+
+def detect_rig(anim: Animation) -> str:
+    """The built-in rig whose names the file uses most."""
+    points = _points(anim)
+    score = {rig: sum(all(p in points for p in entry) for entry in rig_map(rig).values()) for rig in RIGS}
+    best = max(score, key=score.get)
+    if score[best] < 8:
+        raise ValueError(f"no built-in rig matches this skeleton's joint names ({', '.join(anim.joint_names[:6])}, …); give a map")
+    return best
+
+
+def _normalize(v: np.ndarray) -> np.ndarray:
+    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+
+def _between(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The smallest rotation (3×3) taking unit vector a to unit vector b."""
+    v, c = np.cross(a, b), float(np.dot(a, b))
+    if c < -1 + 1e-12:
+        axis = _normalize(np.cross(a, [1.0, 0.0, 0.0] if abs(a[0]) < 0.9 else [0.0, 1.0, 0.0]))
+        return 2 * np.outer(axis, axis) - np.eye(3)
+    vx = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
+    return np.eye(3) + vx + vx @ vx / (1 + c)
+
+
+@dataclass
+class Retargeted:
+    """Per-frame inputs of ``Body.forward_batch`` and what the mapping left out."""
+
+    rotations_wxyz: np.ndarray
+    translations: np.ndarray
+    frame_time_s: float
+    rig: str
+    scale: float
+    world_from_capture: np.ndarray
+    unmapped_joints: list[str] = field(default_factory=list)
+    unmapped_segments: list[str] = field(default_factory=list)
+
+    def forward(self, body: Body, **kw) -> BatchResult:
+        return body.forward_batch(self.rotations_wxyz, translations=self.translations, **kw)
+
+
+def retarget(body: Body, anim: Animation, rig: str | None = None, mapping: dict | None = None) -> Retargeted:
+    rig = rig or ("custom" if mapping else detect_rig(anim))
+    table = mapping or rig_map(rig)
+    points = _points(anim)
+    missing = sorted({p for entry in table.values() for p in entry if p not in points})
+    if missing:
+        raise ValueError(f"rig '{rig}': the file has no joint {', '.join(missing[:5])}")
+    # The capture's rest skeleton (all rotations identity): cumulative offsets.
+    rest = np.zeros((anim.n_joints + len(anim.end_sites), 3))
+    off, parents = anim.offsets, anim.parents
+    for j in range(anim.n_joints):
+        rest[j] = (rest[parents[j]] if parents[j] >= 0 else 0.0) + (off[j] if parents[j] >= 0 else 0.0)
+    for e, (j, o) in enumerate(anim.end_sites):
+        rest[anim.n_joints + e] = rest[j] + o
+    hips = {s: points[table[f"{s}_thigh"][1]] for s in _SIDES}
+    up = _normalize(rest[points[table["pelvis"][2]]] - rest[points[table["pelvis"][1]]])
+    left = rest[hips["l"]] - rest[hips["r"]]
+    left = _normalize(left - up * np.dot(left, up))
+    W = np.stack([np.cross(left, up), left, up])  # rows: body x (forward), y (left), z (up)
+    # The body's rest: segment directions between its joints (or to its spheres' centroid).
+    st = body.forward(body.pose())
+    seg_index = {n: i for i, n in enumerate(body.segment_names)}
+    jpos = {}
+    for j, (p, c) in enumerate(zip(body.joint_parent, body.joint_child)):
+        jpos[c] = (st.world_from_segment[c] @ np.r_[body.joint_in_child[j], 1.0])[:3]
+    children = {}
+    for p, c in zip(body.joint_parent, body.joint_child):
+        children.setdefault(int(p), []).append(int(c))
+    sphere_seg = body.spheres("full")["segment"]
+    main_child = {"pelvis": "abdomen", "abdomen": "thorax", "thorax": "neck"}
+
+    def body_direction(seg: str) -> np.ndarray:
+        s = seg_index[seg]
+        kids = children.get(s, [])
+        if seg in main_child:
+            target = jpos[seg_index[main_child[seg]]]
+        elif len(kids) == 1:
+            target = jpos[kids[0]]
+        else:
+            target = st.spheres[sphere_seg == s, :3].mean(0)
+        return _normalize(target - jpos[s])
+
+    world = quat_to_matrix(anim.world_rotations_wxyz())  # (N, J, 3, 3)
+    n = anim.n_frames
+    seg_world = np.repeat(np.eye(3)[None, None], n, 0).repeat(body.n_segments, 1)
+    mapped = set()
+    for seg, (driver, a, b) in table.items():
+        if seg not in seg_index:
+            raise ValueError(f"map: no segment '{seg}' in the body")
+        span = rest[points[b]] - rest[points[a]]
+        if np.linalg.norm(span) < 1e-9:
+            raise ValueError(f"map entry {seg}: '{a}' and '{b}' coincide in the rest skeleton; choose points apart")
+        d_cap = W @ _normalize(span)
+        align = _between(d_cap, body_direction(seg))
+        # Capture rotation in body-world axes, from the aligned rest: D(t) = W R(t) Wᵀ Aᵀ.
+        seg_world[:, seg_index[seg]] = np.einsum("ij,njk,kl,lm->nim", W, world[:, points[driver]], W.T, align.T)
+        mapped.add(seg)
+    # Unmapped segments keep their parent's orientation (no local rotation).
+    order = np.argsort([len(_chain(body, s)) for s in range(body.n_segments)])
+    parent_of = {int(c): int(p) for p, c in zip(body.joint_parent, body.joint_child)}
+    for s in order:
+        name = body.segment_names[s]
+        if name not in mapped and s in parent_of and body.segment_names[parent_of[s]] != body.stage:
+            seg_world[:, s] = seg_world[:, parent_of[s]]
+    local = np.empty((n, body.n_joints, 3, 3))
+    for j, (p, c) in enumerate(zip(body.joint_parent, body.joint_child)):
+        parent_rot = np.eye(3)[None] if body.segment_names[p] == body.stage else seg_world[:, p]
+        local[:, j] = np.einsum("nji,njk->nik", parent_rot, seg_world[:, c])
+    # Root: the hips' path, scaled by leg length, feet on the floor.
+    leg_cap = np.linalg.norm(rest[points[table["l_thigh"][2]]] - rest[points[table["l_thigh"][1]]]) + np.linalg.norm(
+        rest[points[table["l_shank"][2]]] - rest[points[table["l_shank"][1]]]
+    )
+    leg_body = np.linalg.norm(jpos[seg_index["l_shank"]] - jpos[seg_index["l_thigh"]]) + np.linalg.norm(jpos[seg_index["l_foot"]] - jpos[seg_index["l_shank"]])
+    scale = float(leg_body / leg_cap)
+    pos = anim.positions() @ W.T
+    hip_centre = 0.5 * (pos[:, hips["l"]] + pos[:, hips["r"]])
+    root = np.zeros((n, body.n_joints, 3))
+    root[:, 0] = scale * (hip_centre - hip_centre[0] * [1.0, 1.0, 0.0])
+    rotations = quat_from_matrix(local)
+    # Feet on the floor: the lowest the soles get over the take is put at z = 0.
+    coarse = body.forward_batch(rotations, translations=root, level="coarse")
+    feet = np.isin(body.spheres("coarse")["segment"], [seg_index["l_foot"], seg_index["r_foot"]])
+    root[:, 0, 2] -= float((coarse.spheres[:, feet, 2] - coarse.spheres[:, feet, 3]).min())
+    used = {p for entry in table.values() for p in entry}
+    return Retargeted(
+        rotations_wxyz=rotations,
+        translations=root,
+        frame_time_s=anim.frame_time_s,
+        rig=rig,
+        scale=scale,
+        world_from_capture=W,
+        unmapped_joints=[n for n in anim.joint_names if n not in used],
+        unmapped_segments=[s for s in body.segment_names if s not in mapped and s != "stage"],
+    )
+
+
+def _chain(body: Body, s: int) -> list[int]:
+    parent_of = {int(c): int(p) for p, c in zip(body.joint_parent, body.joint_child)}
+    out = [s]
+    while out[-1] in parent_of:
+        out.append(parent_of[out[-1]])
+    return out
