@@ -38,6 +38,7 @@ from ._core import (
     display_name,
     Renderer,
     render,
+    render_frames,
     render_svg,
     write_png,
 )
@@ -56,6 +57,7 @@ __all__ = [
     "display_name",
     "render",
     "render_svg",
+    "render_frames",
     "Renderer",
     "write_png",
     "Environment",

@@ -7,6 +7,7 @@
     spherebody render [POSE] [--mode M] [--view V | --camera FILE] [--env FILE] [--window SEGS]
                       [--highlight SEG=R,G,B] [--size WxH] -o OUT.png|svg|npy
     spherebody capture FILE.bvh | FILE.amc --asf FILE.asf   import a capture and summarise it
+    spherebody animate MOTION [--asf F] [--mode M] [--slow K] -o OUT.mp4|DIR   video + contacts
     spherebody demo [-o DIR]                pose the default body, write its world spheres
 
 Bad input prints one line, ``spherebody: error: ...``, and exits with status 2.
@@ -250,6 +251,53 @@ def cmd_capture(args: argparse.Namespace) -> int:
     return 0
 
 
+def _load_animation(path: Path, asf: str | None, fps: float):
+    from ._core import Animation
+
+    if path.suffix.lower() == ".amc":
+        if not asf:
+            raise UsageError(f"{path}: an AMC motion needs its skeleton: --asf FILE.asf")
+        return Animation.load_asf_amc(asf, path, fps=fps)
+    if path.suffix.lower() != ".bvh":
+        raise UsageError(f"{path}: expected a .bvh file, or an .amc file with --asf")
+    return Animation.load_bvh(path)
+
+
+def cmd_animate(args: argparse.Namespace) -> int:
+    from .animate import render_video
+    from .retarget import retarget
+
+    body = _body(args)
+    motion = Path(args.motion)
+    anim = _load_animation(motion, args.asf, args.fps_in)
+    try:
+        width, height = (int(v) for v in args.size.lower().split("x"))
+    except ValueError:
+        raise UsageError(f"--size: expected WIDTHxHEIGHT, got '{args.size}'") from None
+    out = Path(args.output)
+    if out.suffix and out.suffix.lower() != ".mp4":
+        raise UsageError(f"{out}: expected an .mp4 file, or a folder for a PNG sequence")
+    if args.slow <= 0:
+        raise UsageError(f"--slow {args.slow}: expected > 0")
+    _refuse_overwrite_of_input(str(out), [p for p in (args.motion, args.asf, args.model, args.env) if p])
+    try:
+        r = retarget(body, anim)
+        video = render_video(
+            body, r.rotations_wxyz, r.frame_time_s, out, translations=r.translations, mode=args.mode, view=args.view,
+            size=(width, height), environment=_environment(args.env), slow=args.slow, fps=args.fps, contacts=not args.no_contacts,
+            progress=sys.stderr.isatty(),
+        )
+    except ValueError as e:
+        raise UsageError(str(e)) from None
+    print(f"{motion.name}: {anim.n_joints} joints, {anim.n_frames} frames; rig {r.rig}, scale {r.scale:.3f}")
+    if r.unmapped_segments:
+        print(f"segments without a joint in the file (follow their parent): {', '.join(r.unmapped_segments)}")
+    print(f"wrote {video.path} ({video.frames} frames at {video.fps:g} fps)")
+    if video.contacts_path:
+        print(f"wrote {video.contacts_path}")
+    return 0
+
+
 def cmd_demo(args: argparse.Namespace) -> int:
     from .demo import run
 
@@ -330,6 +378,22 @@ def parser() -> argparse.ArgumentParser:
     cap.add_argument("--fps", type=float, default=120.0, help="AMC frame rate (not stored in the file; CMU: 120)")
     cap.add_argument("--frames-mismatch-ok", action="store_true", help="accept a Frames: count that disagrees with the data (warn)")
     cap.set_defaults(func=cmd_capture)
+
+    ani = sub.add_parser("animate", help="a capture file (BVH, ASF/AMC) on the sphere body, to MP4 or PNGs, with contacts")
+    ani.add_argument("motion", help="BVH file, or AMC file with --asf")
+    ani.add_argument("--asf", metavar="FILE", help="the ASF skeleton of an AMC motion")
+    ani.add_argument("--fps-in", type=float, default=120.0, help="AMC frame rate (not stored in the file; CMU: 120)")
+    ani.add_argument("--model", help="model JSON file (default: the default body)")
+    _add_body_options(ani)
+    ani.add_argument("--mode", choices=("circles", "disks", "exact", "antialiased", "shaded", "outline"), default="shaded")
+    ani.add_argument("--view", default="three-quarter", help="front, back, side, top or three-quarter")
+    ani.add_argument("--env", metavar="FILE", help="environment polygons: OBJ, environment JSON, or 'sample-cockpit'")
+    ani.add_argument("--size", default="640x480", help="WIDTHxHEIGHT (even numbers for MP4)")
+    ani.add_argument("--slow", type=float, default=1.0, help="play K times slower, with interpolated frames")
+    ani.add_argument("--fps", type=float, help="video frame rate (default: the file's, at most 60)")
+    ani.add_argument("--no-contacts", action="store_true", help="no contact highlighting or listing")
+    ani.add_argument("-o", "--output", required=True, help="OUT.mp4, or a folder for a PNG sequence")
+    ani.set_defaults(func=cmd_animate)
 
     demo = sub.add_parser("demo", help="pose the default body and write its world spheres and a summary")
     demo.add_argument("-o", "--output", default="out/demo", help="output folder (default out/demo)")

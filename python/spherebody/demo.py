@@ -135,5 +135,12 @@ def run(out_dir: Path) -> str:
     write_png(render(seated, side, mode="shaded", environment=cockpit, highlight=hands), out_dir / "demo_cockpit.png")
     pictures.append("demo_cockpit.png")
     text += "pictures: " + ", ".join(pictures) + f" in {out_dir}\n"
+    # The seed's videotape: the authored arm-folding motion, slowed down, contacts in red.
+    from .animate import render_video
+
+    q, dt = crossing_motion(body)
+    video = render_video(body, q, dt, out_dir / "demo_motion.mp4", slow=2.0, size=(480, 360), view="front", progress=False)
+    text += f"video: {video.path.name} ({video.frames} frames at {video.fps:g} fps), contacts in {video.contacts_path.name}\n"
+    text += "your own capture: .venv/bin/spherebody animate FILE.bvh -o out.mp4  (or FILE.amc --asf FILE.asf)\n"
     write_atomic(out_dir / "demo_summary.txt", text)
     return text + f"wrote {out_dir / 'demo_spheres.npz'}, {out_dir / 'demo_pose.json'}, {out_dir / 'demo_summary.txt'}\n"

@@ -229,6 +229,24 @@ impl PyMotionContacts {
         self.frames.len()
     }
 
+    /// (M, 3) rows (frame, sphere, other sphere or −1 for a polygon): every contact of the
+    /// motion, for highlighting without a loop over frames.
+    fn frame_sphere_pairs<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let rows: Vec<i64> = self
+            .frames
+            .iter()
+            .enumerate()
+            .flat_map(|(f, cs)| {
+                cs.iter().flat_map(move |c| match &c.b {
+                    Other::Sphere(s) => [f as i64, c.a.sphere as i64, s.sphere as i64],
+                    Other::Polygon(_) => [f as i64, c.a.sphere as i64, -1],
+                })
+            })
+            .collect();
+        let m = rows.len() / 3;
+        array(py, rows, &[m, 3])
+    }
+
     /// (N,) number of sphere-level contacts per frame.
     #[getter]
     fn counts<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {

@@ -30,6 +30,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<raster::PyCamera>()?;
     m.add_function(wrap_pyfunction!(render::render, m)?)?;
     m.add_function(wrap_pyfunction!(render::render_svg, m)?)?;
+    m.add_function(wrap_pyfunction!(render::render_frames, m)?)?;
     m.add_class::<render::PyRenderer>()?;
     m.add_function(wrap_pyfunction!(raster::write_png, m)?)?;
     m.add_class::<collide::PyContacts>()?;

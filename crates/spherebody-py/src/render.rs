@@ -218,3 +218,57 @@ impl PyRenderer {
         draw(py, &mut self.inner, &g, &camera, mode, out)
     }
 }
+
+/// Draws many frames at once on all cores: `spheres` (N, K, 4) world spheres per frame (a
+/// batch's `spheres`), `colors` (N, K, 3) per frame if given; `body` supplies the segments of
+/// the spheres for the outline (its full level, or `level`). Returns (N, H, W, 4) uint8.
+#[pyfunction]
+#[pyo3(signature = (spheres, camera, *, mode = "antialiased", body = None, level = "full", colors = None, environment = None, background = [0.0, 0.0, 0.0], near_far = [1.0, 0.35]))]
+#[allow(clippy::too_many_arguments)]
+pub fn render_frames<'py>(
+    py: Python<'py>,
+    spheres: Arr<'py>,
+    camera: PyRef<'py, PyCamera>,
+    mode: &str,
+    body: Option<PyRef<'py, crate::body::PyBody>>,
+    level: &str,
+    colors: Option<Arr<'py>>,
+    environment: Option<PyRef<'py, PyEnvironment>>,
+    background: [f64; 3],
+    near_far: [f64; 2],
+) -> PyResult<Bound<'py, PyAny>> {
+    use rayon::prelude::*;
+    let mode = Mode::parse(mode).py_err()?;
+    let (data, shape) = f64_data(&spheres, "spheres", &[None, None, Some(4)])?;
+    let (n, k) = (shape[0], shape[1]);
+    let world: Vec<[f64; 4]> = data.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]).collect();
+    let cols: Option<Vec<[f64; 3]>> = match colors {
+        None => None,
+        Some(c) => Some(f64_data(&c, "colors", &[Some(n), Some(k), Some(3)])?.0.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect()),
+    };
+    let (parts, adjacent) = match &body {
+        None => (None, Vec::new()),
+        Some(b) => {
+            let m = &b.model;
+            let l = m.level_index(level).py_err()?;
+            if m.levels[l].segment.len() != k {
+                return Err(arg_err(format!("spheres: {k} per frame, the body's '{level}' level has {}", m.levels[l].segment.len())));
+            }
+            let parts: Vec<u32> = m.levels[l].segment.iter().map(|&s| s as u32).collect();
+            (Some(parts), (0..m.n_joints()).map(|j| (m.joint_parent[j] as u32, m.joint_child[j] as u32)).collect())
+        }
+    };
+    let polygons = environment.map(|e| e.polygons.clone()).unwrap_or_default();
+    let style = Style { background, near_far, ..Style::default() };
+    let cam = camera.camera;
+    let frame_bytes = cam.width * cam.height * 4;
+    let mut out = vec![0u8; n * frame_bytes];
+    py.detach(|| {
+        out.par_chunks_mut(frame_bytes.max(1)).enumerate().try_for_each_init(Renderer::new, |r, (f, img)| {
+            let scene = Scene { spheres: &world[f * k..(f + 1) * k], colors: cols.as_ref().map(|c| &c[f * k..(f + 1) * k]), parts: parts.as_deref(), adjacent_parts: &adjacent, polygons: &polygons };
+            r.render_into(&cam, &scene, mode, &style, img)
+        })
+    })
+    .py_err()?;
+    array(py, out, &[n, cam.height, cam.width, 4])
+}

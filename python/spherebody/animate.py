@@ -1,0 +1,203 @@
+"""The seed's videotape: a motion of the sphere body to H.264 (PyAV) or a PNG sequence, with
+contacts highlighted and the contact timeline written beside it.
+
+Frames are posed in one batched call, their contacts found in one batched call, drawn in
+chunks on all cores (``render_frames``), and handed to the encoder one by one (PyAV's API);
+nothing else runs per frame in Python. Time can be stretched (``slow``): new frames come from
+quaternion interpolation of the joint rotations, never from blending Euler angles.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ._core import Body, Camera, Environment, contacts_over_motion, render_frames, write_png
+from .views import view_camera
+
+CONTACT_COLOR = (1.0, 0.25, 0.15)
+CHUNK = 32
+
+
+def slerp_frames(q: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """Rotations (N, J, 4) sampled at fractional frame positions `s` (M,) by slerp."""
+    i0 = np.clip(np.floor(s).astype(int), 0, len(q) - 1)
+    i1 = np.minimum(i0 + 1, len(q) - 1)
+    a, b = q[i0], q[i1]
+    t = (s - i0)[:, None, None]
+    dot = np.sum(a * b, -1, keepdims=True)
+    b = np.where(dot < 0, -b, b)  # the short way round
+    dot = np.abs(dot)
+    theta = np.arccos(np.clip(dot, -1.0, 1.0))
+    small = theta < 1e-6
+    sin = np.where(small, 1.0, np.sin(theta))
+    wa = np.where(small, 1.0 - t, np.sin((1.0 - t) * theta) / sin)
+    wb = np.where(small, t, np.sin(t * theta) / sin)
+    out = wa * a + wb * b
+    return out / np.linalg.norm(out, axis=-1, keepdims=True)
+
+
+def resample(rotations: np.ndarray, translations: np.ndarray | None, frame_time_s: float, fps: float, slow: float):
+    """Frames at `fps` of video covering the motion played `slow` times slower."""
+    duration = (len(rotations) - 1) * frame_time_s * slow
+    times = np.arange(int(np.floor(duration * fps + 0.5)) + 1) / fps
+    s = np.clip(times / (frame_time_s * slow), 0.0, len(rotations) - 1)
+    q = slerp_frames(rotations, s)
+    tr = None
+    if translations is not None:
+        i0 = np.clip(np.floor(s).astype(int), 0, len(rotations) - 1)
+        i1 = np.minimum(i0 + 1, len(rotations) - 1)
+        a = (s - i0)[:, None, None]
+        tr = translations[i0] * (1 - a) + translations[i1] * a
+    return q, tr, times
+
+
+@dataclass
+class Video:
+    path: Path
+    frames: int
+    fps: float
+    contacts_path: Path | None
+    timeline: str
+
+
+def render_video(
+    body: Body,
+    rotations: np.ndarray,
+    frame_time_s: float,
+    out: str | os.PathLike,
+    *,
+    translations: np.ndarray | None = None,
+    mode: str = "shaded",
+    camera: Camera | None = None,
+    view: str = "three-quarter",
+    size: tuple[int, int] = (640, 480),
+    environment: Environment | None = None,
+    slow: float = 1.0,
+    fps: float | None = None,
+    contacts: bool = True,
+    progress: bool = True,
+) -> Video:
+    """Renders the motion to `out`: an .mp4 (H.264) or a folder of PNGs."""
+    out = Path(out)
+    if not (np.isfinite(slow) and slow > 0):
+        raise ValueError(f"slow {slow}: expected > 0")
+    fps = fps or min(60.0, round(1.0 / frame_time_s, 3))
+    q, tr, times = resample(rotations, translations, frame_time_s, fps, slow)
+    batch = body.forward_batch(q, translations=tr)
+    spheres = batch.spheres
+    if camera is None:
+        allpts = spheres.reshape(-1, 4)
+        lo = np.nanmin(allpts[:, :3] - allpts[:, 3:], 0)
+        hi = np.nanmax(allpts[:, :3] + allpts[:, 3:], 0)
+        corners = np.array([[x, y, z, 0.0] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
+        camera = view_camera(corners, view, width=size[0], height=size[1], perspective=True)
+    colors = None
+    timeline = ""
+    contacts_path = None
+    if contacts:
+        motion = contacts_over_motion(body, q, translations=tr, frame_time_s=1.0 / fps, env=environment)
+        pairs = motion.frame_sphere_pairs()
+        colors = np.ones((len(q), spheres.shape[1], 3))
+        colors[pairs[:, 0], pairs[:, 1]] = CONTACT_COLOR
+        hit = pairs[:, 2] >= 0
+        colors[pairs[hit, 0], pairs[hit, 2]] = CONTACT_COLOR
+        timeline = motion.timeline_text()
+        contacts_path = out.with_suffix(".contacts.txt") if out.suffix else out / "contacts.txt"
+    sink = _PngSink(out) if not out.suffix else _Mp4Sink(out, fps, camera.width, camera.height)
+    bar = _progress(progress, len(q), out.name)
+    try:
+        for start in range(0, len(q), CHUNK):
+            stop = min(start + CHUNK, len(q))
+            imgs = render_frames(spheres[start:stop], camera, mode=mode, body=body, colors=None if colors is None else colors[start:stop], environment=environment)
+            for img in imgs:
+                sink.add(img)
+            bar(stop - start)
+        sink.close()
+    except BaseException:
+        sink.abort()
+        raise
+    finally:
+        bar(None)
+    if contacts_path is not None:
+        from ._files import write_atomic
+
+        if not out.suffix:
+            contacts_path.parent.mkdir(parents=True, exist_ok=True)
+        write_atomic(contacts_path, timeline or "no contacts\n")
+    return Video(out, len(q), fps, contacts_path, timeline)
+
+
+def _progress(enabled: bool, total: int, name: str):
+    if not enabled:
+        return lambda n: None
+    from rich.progress import Progress
+
+    p = Progress(transient=True)
+    p.start()
+    task = p.add_task(f"rendering {name}", total=total)
+
+    def advance(n):
+        if n is None:
+            p.stop()
+        else:
+            p.advance(task, n)
+
+    return advance
+
+
+class _Mp4Sink:
+    """H.264 into a temporary file beside the target, renamed into place when complete."""
+
+    def __init__(self, path: Path, fps: float, width: int, height: int):
+        import av
+        from fractions import Fraction
+
+        if width % 2 or height % 2:
+            raise ValueError(f"video size {width}x{height}: H.264 needs even width and height")
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp.mp4", dir=path.parent)
+        os.close(fd)
+        self.path, self.tmp = path, Path(tmp)
+        self.container = av.open(str(self.tmp), mode="w", format="mp4")
+        self.stream = self.container.add_stream("libx264", rate=Fraction(fps).limit_denominator(1000))
+        self.stream.width, self.stream.height, self.stream.pix_fmt = width, height, "yuv420p"
+        self.stream.options = {"preset": "veryfast", "crf": "20"}
+        self.av = av
+
+    def add(self, img: np.ndarray) -> None:
+        frame = self.av.VideoFrame.from_ndarray(np.ascontiguousarray(img[..., :3]), format="rgb24")
+        for packet in self.stream.encode(frame):
+            self.container.mux(packet)
+
+    def close(self) -> None:
+        for packet in self.stream.encode():
+            self.container.mux(packet)
+        self.container.close()
+        os.replace(self.tmp, self.path)
+
+    def abort(self) -> None:
+        try:
+            self.container.close()
+        finally:
+            self.tmp.unlink(missing_ok=True)
+
+
+class _PngSink:
+    def __init__(self, folder: Path):
+        folder.mkdir(parents=True, exist_ok=True)
+        self.folder, self.n = folder, 0
+
+    def add(self, img: np.ndarray) -> None:
+        write_png(img, self.folder / f"frame_{self.n:05d}.png")
+        self.n += 1
+
+    def close(self) -> None:
+        pass
+
+    def abort(self) -> None:
+        pass
