@@ -13,7 +13,7 @@ PY_SOURCES   := $(shell find python -name '*.py' -o -name '*.pyi') pyproject.tom
 $(STAMPS)/venv: constraints.txt
 	@command -v cargo >/dev/null || { echo "cargo not found: install Rust (https://rustup.rs)"; exit 2; }
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/pip install -q --disable-pip-version-check -c constraints.txt maturin numpy pytest hypothesis mujoco python-fcl scipy coal pillow av rich
+	$(BIN)/pip install -q --disable-pip-version-check -c constraints.txt maturin numpy pytest hypothesis mujoco python-fcl scipy coal pillow av rich ezc3d
 	$(BIN)/pip install -q --disable-pip-version-check --no-deps -c constraints.txt pybvh
 	@mkdir -p $(STAMPS) && touch $@
 

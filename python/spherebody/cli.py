@@ -227,6 +227,15 @@ def cmd_capture(args: argparse.Namespace) -> int:
     from ._core import Animation, Capture
 
     path = Path(args.file)
+    if path.suffix.lower() == ".c3d":
+        from .markers import load_c3d
+
+        m = load_c3d(path)
+        print(f"{path}: C3D, {len(m.labels)} markers, {m.n_frames} frames at {m.rate_hz:g} Hz ({m.n_frames / m.rate_hz:.2f} s), units {m.units} (given in metres)")
+        missing = m.missing_fraction()
+        for label, miss in zip(m.labels, missing):
+            print(f"  {label}" + (f"  (missing {miss:.0%})" if miss > 0 else ""))
+        return 0
     if path.suffix.lower() == ".amc":
         if not args.asf:
             raise UsageError(f"{path}: an AMC motion needs its skeleton: --asf FILE.asf")
@@ -373,7 +382,7 @@ def parser() -> argparse.ArgumentParser:
     ren.set_defaults(func=cmd_render)
 
     cap = sub.add_parser("capture", help="import a motion capture file (BVH, ASF/AMC) and summarise it")
-    cap.add_argument("file", help="BVH file, or AMC file with --asf")
+    cap.add_argument("file", help="BVH file, C3D file, or AMC file with --asf")
     cap.add_argument("--asf", metavar="FILE", help="the ASF skeleton of an AMC motion")
     cap.add_argument("--fps", type=float, default=120.0, help="AMC frame rate (not stored in the file; CMU: 120)")
     cap.add_argument("--frames-mismatch-ok", action="store_true", help="accept a Frames: count that disagrees with the data (warn)")
