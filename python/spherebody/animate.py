@@ -110,13 +110,23 @@ def render_video(
         contacts_path = out.with_suffix(".contacts.txt") if out.suffix else out / "contacts.txt"
     sink = _PngSink(out) if not out.suffix else _Mp4Sink(out, fps, camera.width, camera.height)
     bar = _progress(progress, len(q), out.name)
+    def draw(start: int) -> np.ndarray:
+        stop = min(start + CHUNK, len(q))
+        return render_frames(spheres[start:stop], camera, mode=mode, body=body, colors=None if colors is None else colors[start:stop], environment=environment)
+
+    # The next chunk is drawn (in Rust, without the GIL) while this one is encoded.
+    from concurrent.futures import ThreadPoolExecutor
+
     try:
-        for start in range(0, len(q), CHUNK):
-            stop = min(start + CHUNK, len(q))
-            imgs = render_frames(spheres[start:stop], camera, mode=mode, body=body, colors=None if colors is None else colors[start:stop], environment=environment)
-            for img in imgs:
-                sink.add(img)
-            bar(stop - start)
+        with ThreadPoolExecutor(max_workers=1) as pool:
+            starts = list(range(0, len(q), CHUNK))
+            pending = pool.submit(draw, starts[0]) if starts else None
+            for k, start in enumerate(starts):
+                imgs = pending.result()
+                pending = pool.submit(draw, starts[k + 1]) if k + 1 < len(starts) else None
+                for img in imgs:
+                    sink.add(img)
+                bar(len(imgs))
         sink.close()
     except BaseException:
         sink.abort()
@@ -166,7 +176,9 @@ class _Mp4Sink:
         self.container = av.open(str(self.tmp), mode="w", format="mp4")
         self.stream = self.container.add_stream("libx264", rate=Fraction(fps).limit_denominator(1000))
         self.stream.width, self.stream.height, self.stream.pix_fmt = width, height, "yuv420p"
-        self.stream.options = {"preset": "veryfast", "crf": "20"}
+        # One encoder thread: the drawing already uses the other cores (measured faster).
+        self.stream.options = {"preset": "superfast", "crf": "20"}
+        self.stream.thread_count = 1
         self.av = av
 
     def add(self, img: np.ndarray) -> None:
