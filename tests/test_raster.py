@@ -98,7 +98,8 @@ def test_outline_follows_the_reference_edges(view):
         mine = ids >= 0
         bg = mine & (nid < 0)
         same = mine & (nid >= 0) & (seg[ids] == seg[np.maximum(nid, 0)])
-        jump = mine & (nid >= 0) & ~same & (np.nan_to_num(nd - depth) > 0.5 * radius[ids])
+        with np.errstate(invalid="ignore"):  # background is at infinite depth
+            jump = mine & (nid >= 0) & ~same & (np.nan_to_num(nd - depth) > 0.5 * radius[ids])
         edge |= bg | jump
     assert lines.sum() > 100
     assert np.mean(_dilate(edge)[lines]) > 0.9, "outline pixels lie on reference edges"

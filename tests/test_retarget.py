@@ -90,7 +90,9 @@ def test_unmapped_and_bad_maps_are_reported():
     anim = TAKES["openni"]()
     r = retarget(BODY, anim)
     assert "abdomen" in r.unmapped_segments
-    with pytest.raises(ValueError, match="no joint"):
-        retarget(BODY, anim, mapping={"pelvis": ("TORSO#", "TORSO#", "TAIL")})
+    with pytest.raises(ValueError, match="the root needs entries for l_thigh"):
+        retarget(BODY, anim, mapping={"pelvis": ("TORSO#", "TORSO#", "NECK#")})
+    with pytest.raises(ValueError, match="no joint TAIL"):
+        retarget(BODY, anim, mapping={**rig_map("openni"), "pelvis": ("TORSO#", "TORSO#", "TAIL")})
     with pytest.raises(ValueError, match="coincide"):
         retarget(BODY, anim, mapping={**rig_map("openni"), "pelvis": ("TORSO#", "TORSO#", "TLS")})

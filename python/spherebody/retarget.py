@@ -150,6 +150,9 @@ def retarget(body: Body, anim: Animation, rig: str | None = None, mapping: dict 
     rig = rig or ("custom" if mapping else detect_rig(anim))
     table = mapping or rig_map(rig)
     points = _points(anim)
+    needed = [s for s in ("pelvis", "l_thigh", "r_thigh", "l_shank", "r_shank") if s not in table]
+    if needed:
+        raise ValueError(f"map: the root needs entries for {', '.join(needed)}")
     missing = sorted({p for entry in table.values() for p in entry if p not in points})
     if missing:
         raise ValueError(f"rig '{rig}': the file has no joint {', '.join(missing[:5])}")
@@ -160,6 +163,9 @@ def retarget(body: Body, anim: Animation, rig: str | None = None, mapping: dict 
         rest[j] = (rest[parents[j]] if parents[j] >= 0 else 0.0) + (off[j] if parents[j] >= 0 else 0.0)
     for e, (j, o) in enumerate(anim.end_sites):
         rest[anim.n_joints + e] = rest[j] + o
+    for seg, (_, a, b) in table.items():
+        if np.linalg.norm(rest[points[b]] - rest[points[a]]) < 1e-9:
+            raise ValueError(f"map entry {seg}: '{a}' and '{b}' coincide in the rest skeleton; choose points apart")
     hips = {s: points[table[f"{s}_thigh"][1]] for s in _SIDES}
     up = _normalize(rest[points[table["pelvis"][2]]] - rest[points[table["pelvis"][1]]])
     left = rest[hips["l"]] - rest[hips["r"]]
@@ -195,10 +201,7 @@ def retarget(body: Body, anim: Animation, rig: str | None = None, mapping: dict 
     for seg, (driver, a, b) in table.items():
         if seg not in seg_index:
             raise ValueError(f"map: no segment '{seg}' in the body")
-        span = rest[points[b]] - rest[points[a]]
-        if np.linalg.norm(span) < 1e-9:
-            raise ValueError(f"map entry {seg}: '{a}' and '{b}' coincide in the rest skeleton; choose points apart")
-        d_cap = W @ _normalize(span)
+        d_cap = W @ _normalize(rest[points[b]] - rest[points[a]])
         align = _between(d_cap, body_direction(seg))
         # Capture rotation in body-world axes, from the aligned rest: D(t) = W R(t) Wᵀ Aᵀ.
         seg_world[:, seg_index[seg]] = np.einsum("ij,njk,kl,lm->nim", W, world[:, points[driver]], W.T, align.T)
