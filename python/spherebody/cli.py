@@ -27,6 +27,9 @@ from .scenes import SAMPLE_COCKPIT
 from ._files import write_atomic
 
 
+MODES = ("circles", "disks", "exact", "antialiased", "shaded", "outline")
+
+
 class UsageError(Exception):
     """A command-line value that is not of the expected form."""
 
@@ -52,6 +55,14 @@ def _numbers(text: str, count: int, what: str) -> list[float]:
     if len(values) != count or not np.all(np.isfinite(values)):
         raise UsageError(f"{what}: expected {count} comma-separated numbers, got '{text}'")
     return values
+
+
+def _size(text: str) -> tuple[int, int]:
+    try:
+        width, height = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise UsageError(f"--size: expected WIDTHxHEIGHT, got '{text}'") from None
+    return width, height
 
 
 def _assignment(text: str, what: str) -> tuple[str, str]:
@@ -186,10 +197,7 @@ def cmd_render(args: argparse.Namespace) -> int:
     state = body.state(level=args.level)
     window = [w for w in args.window.split(",") if w] if args.window else None
     state.update(pose, window=window)
-    try:
-        width, height = (int(v) for v in args.size.lower().split("x"))
-    except ValueError:
-        raise UsageError(f"--size: expected WIDTHxHEIGHT, got '{args.size}'") from None
+    width, height = _size(args.size)
     if args.camera:
         camera = load_camera(args.camera, width, height)
     else:
@@ -224,8 +232,6 @@ def cmd_render(args: argparse.Namespace) -> int:
 
 
 def cmd_capture(args: argparse.Namespace) -> int:
-    from ._core import Animation, Capture
-
     path = Path(args.file)
     if path.suffix.lower() == ".c3d":
         from .markers import load_c3d
@@ -236,17 +242,13 @@ def cmd_capture(args: argparse.Namespace) -> int:
         for label, miss in zip(m.labels, missing):
             print(f"  {label}" + (f"  (missing {miss:.0%})" if miss > 0 else ""))
         return 0
-    if path.suffix.lower() == ".amc":
-        if not args.asf:
-            raise UsageError(f"{path}: an AMC motion needs its skeleton: --asf FILE.asf")
-        anim = Animation.load_asf_amc(args.asf, path, fps=args.fps)
+    anim, capture = _load_animation(path, args.asf, args.fps, frames_mismatch_ok=args.frames_mismatch_ok)
+    if capture is None:
         kind, channels, unit = "ASF/AMC", None, f"{anim.metres_per_unit:g} m per unit (from :units)"
     else:
-        c = Capture.load_bvh(path, frames_mismatch_ok=args.frames_mismatch_ok)
-        anim = Animation.load_bvh(path, frames_mismatch_ok=args.frames_mismatch_ok)
-        scale, name = c.guess_units()
-        kind, channels, unit = "BVH", c.channels, f"{name} ({scale:g} m per unit, guessed from the rest skeleton)"
-        for w in c.warnings:
+        scale, name = capture.guess_units()
+        kind, channels, unit = "BVH", capture.channels, f"{name} ({scale:g} m per unit, guessed from the rest skeleton)"
+        for w in capture.warnings:
             print(f"warning: {w}")
     rate = 1.0 / anim.frame_time_s
     print(f"{path}: {kind}, {anim.n_joints} joints, {anim.n_frames} frames at {rate:.1f} Hz ({anim.n_frames * anim.frame_time_s:.2f} s)")
@@ -260,16 +262,18 @@ def cmd_capture(args: argparse.Namespace) -> int:
     return 0
 
 
-def _load_animation(path: Path, asf: str | None, fps: float):
-    from ._core import Animation
+def _load_animation(path: Path, asf: str | None, fps: float, *, frames_mismatch_ok: bool = False):
+    """A BVH or ASF/AMC take as an Animation, and the BVH Capture it came from (None for AMC)."""
+    from ._core import Animation, Capture
 
     if path.suffix.lower() == ".amc":
         if not asf:
             raise UsageError(f"{path}: an AMC motion needs its skeleton: --asf FILE.asf")
-        return Animation.load_asf_amc(asf, path, fps=fps)
+        return Animation.load_asf_amc(asf, path, fps=fps), None
     if path.suffix.lower() != ".bvh":
         raise UsageError(f"{path}: expected a .bvh file, or an .amc file with --asf")
-    return Animation.load_bvh(path)
+    capture = Capture.load_bvh(path, frames_mismatch_ok=frames_mismatch_ok)
+    return capture.to_animation(), capture
 
 
 def cmd_animate(args: argparse.Namespace) -> int:
@@ -278,11 +282,8 @@ def cmd_animate(args: argparse.Namespace) -> int:
 
     body = _body(args)
     motion = Path(args.motion)
-    anim = _load_animation(motion, args.asf, args.fps_in)
-    try:
-        width, height = (int(v) for v in args.size.lower().split("x"))
-    except ValueError:
-        raise UsageError(f"--size: expected WIDTHxHEIGHT, got '{args.size}'") from None
+    anim, _ = _load_animation(motion, args.asf, args.fps_in)
+    width, height = _size(args.size)
     out = Path(args.output)
     if out.suffix and out.suffix.lower() != ".mp4":
         raise UsageError(f"{out}: expected an .mp4 file, or a folder for a PNG sequence")
@@ -368,7 +369,7 @@ def parser() -> argparse.ArgumentParser:
     ren.add_argument("pose", nargs="?", help="pose JSON file (default: the rest pose)")
     ren.add_argument("--model", help="model JSON file (default: the default body)")
     _add_body_options(ren)
-    ren.add_argument("--mode", choices=("circles", "disks", "exact", "antialiased", "shaded", "outline"), default="antialiased")
+    ren.add_argument("--mode", choices=MODES, default="antialiased")
     ren.add_argument("--view", default="three-quarter", help="front, back, side, top or three-quarter (framed on the body)")
     ren.add_argument("--perspective", action="store_true", help="perspective camera for --view (default orthographic)")
     ren.add_argument("--camera", metavar="FILE", help="camera JSON (spherebody.camera: look-at or calibration) instead of --view")
@@ -394,7 +395,7 @@ def parser() -> argparse.ArgumentParser:
     ani.add_argument("--fps-in", type=float, default=120.0, help="AMC frame rate (not stored in the file; CMU: 120)")
     ani.add_argument("--model", help="model JSON file (default: the default body)")
     _add_body_options(ani)
-    ani.add_argument("--mode", choices=("circles", "disks", "exact", "antialiased", "shaded", "outline"), default="shaded")
+    ani.add_argument("--mode", choices=MODES, default="shaded")
     ani.add_argument("--view", default="three-quarter", help="front, back, side, top or three-quarter")
     ani.add_argument("--env", metavar="FILE", help="environment polygons: OBJ, environment JSON, or 'sample-cockpit'")
     ani.add_argument("--size", default="640x480", help="WIDTHxHEIGHT (even numbers for MP4)")

@@ -207,9 +207,12 @@ def retarget(body: Body, anim: Animation, rig: str | None = None, mapping: dict 
         seg_world[:, seg_index[seg]] = np.einsum("ij,njk,kl,lm->nim", W, world[:, points[driver]], W.T, align.T)
         mapped.add(seg)
     # Unmapped segments keep their parent's orientation (no local rotation).
-    order = np.argsort([len(_chain(body, s)) for s in range(body.n_segments)])
     parent_of = {int(c): int(p) for p, c in zip(body.joint_parent, body.joint_child)}
-    for s in order:
+
+    def depth(s: int) -> int:
+        return 0 if s not in parent_of else 1 + depth(parent_of[s])
+
+    for s in sorted(range(body.n_segments), key=depth):
         name = body.segment_names[s]
         if name not in mapped and s in parent_of and body.segment_names[parent_of[s]] != body.stage:
             seg_world[:, s] = seg_world[:, parent_of[s]]
@@ -243,11 +246,3 @@ def retarget(body: Body, anim: Animation, rig: str | None = None, mapping: dict 
         unmapped_joints=[n for n in anim.joint_names if n not in used],
         unmapped_segments=[s for s in body.segment_names if s not in mapped and s != "stage"],
     )
-
-
-def _chain(body: Body, s: int) -> list[int]:
-    parent_of = {int(c): int(p) for p, c in zip(body.joint_parent, body.joint_child)}
-    out = [s]
-    while out[-1] in parent_of:
-        out.append(parent_of[out[-1]])
-    return out

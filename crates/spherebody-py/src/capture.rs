@@ -6,7 +6,8 @@ use crate::errors::IntoPy;
 use pyo3::prelude::*;
 use spherebody_core::capture::bvh::{load_bvh, parse_bvh, write_bvh, BvhOptions};
 use spherebody_core::capture::Capture;
-use spherebody_core::io::files::write_atomic;
+use spherebody_core::capture::animation::Animation;
+use spherebody_core::io::files::{read_text_lossy, write_atomic};
 use std::path::PathBuf;
 
 #[pyclass(name = "Capture", module = "spherebody._core", frozen)]
@@ -30,6 +31,14 @@ impl PyCapture {
     #[pyo3(signature = (text, *, origin = "<text>", frames_mismatch_ok = false))]
     fn from_bvh_text(text: &str, origin: &str, frames_mismatch_ok: bool) -> PyResult<Self> {
         Ok(PyCapture { capture: parse_bvh(text, origin, BvhOptions { frames_mismatch_ok }).py_err()? })
+    }
+
+    /// This capture in the common joint-tree form; `metres_per_unit` None guesses from the
+    /// skeleton's size.
+    #[pyo3(signature = (metres_per_unit = None))]
+    fn to_animation(&self, metres_per_unit: Option<f64>) -> PyAnimation {
+        let scale = metres_per_unit.unwrap_or_else(|| self.capture.guess_units().0);
+        PyAnimation { anim: Animation::from_capture(&self.capture, scale) }
     }
 
     /// BVH text of this capture (reads back to the same skeleton and values).
@@ -119,12 +128,7 @@ impl PyCapture {
 /// offsets and per-frame local rotations and translations.
 #[pyclass(name = "Animation", module = "spherebody._core", frozen)]
 pub struct PyAnimation {
-    pub anim: spherebody_core::capture::animation::Animation,
-}
-
-fn read(path: &std::path::Path) -> PyResult<String> {
-    let bytes = std::fs::read(path).map_err(|e| spherebody_core::Error::Io { path: path.display().to_string(), message: format!("cannot read: {e}") }).py_err()?;
-    Ok(String::from_utf8_lossy(&bytes).into_owned())
+    pub anim: Animation,
 }
 
 #[pymethods]
@@ -134,8 +138,7 @@ impl PyAnimation {
     #[pyo3(signature = (path, *, metres_per_unit = None, frames_mismatch_ok = false))]
     fn load_bvh(py: Python<'_>, path: PathBuf, metres_per_unit: Option<f64>, frames_mismatch_ok: bool) -> PyResult<Self> {
         let c = py.detach(|| load_bvh(&path, BvhOptions { frames_mismatch_ok })).py_err()?;
-        let scale = metres_per_unit.unwrap_or_else(|| c.guess_units().0);
-        Ok(PyAnimation { anim: spherebody_core::capture::animation::Animation::from_capture(&c, scale) })
+        Ok(PyCapture { capture: c }.to_animation(metres_per_unit))
     }
 
     /// An ASF skeleton and an AMC motion on it; AMC stores no rate (CMU captures at 120 Hz).
@@ -145,7 +148,7 @@ impl PyAnimation {
         if !(fps.is_finite() && fps > 0.0) {
             return Err(crate::errors::arg_err(format!("fps {fps}: expected > 0")));
         }
-        let (asf_text, amc_text) = (read(&asf)?, read(&amc)?);
+        let (asf_text, amc_text) = (read_text_lossy(&asf).py_err()?, read_text_lossy(&amc).py_err()?);
         let anim = py
             .detach(|| {
                 let sk = spherebody_core::capture::asf::parse_asf(&asf_text, &asf.display().to_string())?;

@@ -26,16 +26,21 @@ struct Gathered {
     style: Style,
 }
 
+/// The outline's parts of one body's spheres (their segments, numbered from `first`) and the
+/// pairs of adjacent parts (the joints).
+fn model_parts(model: &spherebody_core::model::BodyModel, level: usize, first: u32) -> (Vec<u32>, Vec<(u32, u32)>) {
+    let parts = model.levels[level].segment.iter().map(|&s| first + s as u32).collect();
+    let adjacent = (0..model.n_joints()).map(|j| (first + model.joint_parent[j] as u32, first + model.joint_child[j] as u32)).collect();
+    (parts, adjacent)
+}
+
 fn add_state(g: &mut Gathered, state: &PyState) {
     let (model, st) = (state.model(), state.core());
-    let level = &model.levels[st.level()];
     let (offset, part_offset) = (g.spheres.len(), g.parts.as_ref().map_or(0, |p| p.iter().map(|&v| v + 1).max().unwrap_or(0)));
     g.spheres.extend_from_slice(&st.spheres);
-    let parts = g.parts.get_or_insert_with(Vec::new);
-    parts.extend(level.segment.iter().map(|&s| part_offset + s as u32));
-    for j in 0..model.n_joints() {
-        g.adjacent.push((part_offset + model.joint_parent[j] as u32, part_offset + model.joint_child[j] as u32));
-    }
+    let (parts, adjacent) = model_parts(model, st.level(), part_offset);
+    g.parts.get_or_insert_with(Vec::new).extend(parts);
+    g.adjacent.extend(adjacent);
     g.bodies.push((state.model_arc(), st.level(), offset));
 }
 
@@ -254,8 +259,8 @@ pub fn render_frames<'py>(
             if m.levels[l].segment.len() != k {
                 return Err(arg_err(format!("spheres: {k} per frame, the body's '{level}' level has {}", m.levels[l].segment.len())));
             }
-            let parts: Vec<u32> = m.levels[l].segment.iter().map(|&s| s as u32).collect();
-            (Some(parts), (0..m.n_joints()).map(|j| (m.joint_parent[j] as u32, m.joint_child[j] as u32)).collect())
+            let (parts, adjacent) = model_parts(m, l, 0);
+            (Some(parts), adjacent)
         }
     };
     let polygons = environment.map(|e| e.polygons.clone()).unwrap_or_default();

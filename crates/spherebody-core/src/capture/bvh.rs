@@ -198,8 +198,7 @@ pub fn parse_bvh(text: &str, origin: &str, options: BvhOptions) -> Result<Captur
 /// Reads a BVH file (bytes that are not UTF-8 are replaced, so binary junk fails at the
 /// first line with a clear message instead of an encoding error).
 pub fn load_bvh(path: &std::path::Path, options: BvhOptions) -> Result<Capture> {
-    let bytes = std::fs::read(path).map_err(|e| Error::Io { path: path.display().to_string(), message: format!("cannot read: {e}") })?;
-    parse_bvh(&String::from_utf8_lossy(&bytes), &path.display().to_string(), options)
+    parse_bvh(&crate::io::files::read_text_lossy(path)?, &path.display().to_string(), options)
 }
 
 fn write_number(s: &mut String, v: f64) {

@@ -8,6 +8,13 @@ pub fn read_text(path: &Path) -> Result<String> {
     std::fs::read_to_string(path).map_err(|e| Error::Io { path: path.display().to_string(), message: format!("cannot read: {e}") })
 }
 
+/// Reads a text file whose bytes may not all be UTF-8 (capture files): invalid bytes are
+/// replaced, so binary junk fails at its first line with a parse error naming it.
+pub fn read_text_lossy(path: &Path) -> Result<String> {
+    let bytes = std::fs::read(path).map_err(|e| Error::Io { path: path.display().to_string(), message: format!("cannot read: {e}") })?;
+    Ok(String::from_utf8_lossy(&bytes).into_owned())
+}
+
 /// Writes `text` to `path` through a temporary file in the same folder, then renames it.
 pub fn write_atomic(path: &Path, text: &str) -> Result<()> {
     write_bytes_atomic(path, text.as_bytes())
