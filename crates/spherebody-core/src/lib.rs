@@ -8,6 +8,7 @@ pub mod anthro;
 pub mod batch;
 pub mod capture;
 pub mod collide;
+pub mod decompose;
 pub mod error;
 pub mod io;
 pub mod kinematics;

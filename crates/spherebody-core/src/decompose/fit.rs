@@ -1,0 +1,486 @@
+//! Sphere decomposition of a solid within a surface tolerance ε (seed §3), by greedy cover
+//! with medial balls.
+//!
+//! The goal is a union U of spheres whose Hausdorff distance to the solid S is at most ε:
+//! nothing of U lies more than ε outside S (protrusion), and no point of S lies more than ε
+//! from U (gap). Protrusion is met exactly by construction: a sphere centred at an inside
+//! point c at depth d(c) gets radius d(c) + ε, and the ball of radius d(c) lies in S, so the
+//! larger one lies within ε of it. The gap is met at samples: surface samples (spread
+//! by area, spacing s) must lie within g = ε − 0.75 s of a sphere (every surface point is
+//! within 0.75 s of a sample), and interior lattice points must lie inside one.
+//!
+//! Candidates are medial balls: for a surface sample q with outward normal n, the largest
+//! ball tangent at q (centre q − t·n, found by bisection on the exact signed distance),
+//! which are the balls that cover most for their protrusion. The greedy sweep takes the
+//! uncovered sample lowest along the solid's longest axis (the "front"), considers the
+//! medial balls of it and of uncovered samples around it, and keeps the one that covers the
+//! front sample and the most uncovered samples; so spheres march along the object like the
+//! seed's layers, as far apart as the tolerance allows. Spheres no longer needed at the end
+//! are dropped (smallest first). Seeds (joint centres) get a sphere first, centred exactly
+//! on them. Radii are clamped to [min, max]; where the minimum forces a sphere beyond ε, the
+//! metrics report the miss. Everything is deterministic: no random numbers, ties by index.
+
+use crate::decompose::distance::Distance;
+use crate::decompose::mesh::TriMesh;
+use crate::decompose::samples::{interior_samples, surface_samples, PointGrid, COVER};
+use crate::error::{Error, Result};
+use glam::DVec3;
+
+/// A half-space the spheres must stay in: points p with `normal · p ≥ offset` (a floor).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HalfSpace {
+    pub normal: DVec3,
+    pub offset: f64,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct FitOptions {
+    /// Surface tolerance ε, metres (ignored by [`fit_count`], which searches it).
+    pub tolerance_m: f64,
+    pub min_radius_m: f64,
+    /// `f64::INFINITY` for no limit.
+    pub max_radius_m: f64,
+    /// Points that must carry a sphere centred exactly on them (joint centres).
+    pub seeds: Vec<DVec3>,
+    pub keep_in: Vec<HalfSpace>,
+}
+
+impl Default for FitOptions {
+    fn default() -> Self {
+        FitOptions { tolerance_m: 0.005, min_radius_m: 0.0, max_radius_m: f64::INFINITY, seeds: Vec::new(), keep_in: Vec::new() }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Spheres {
+    pub centers: Vec<DVec3>,
+    pub radii: Vec<f64>,
+}
+
+impl Spheres {
+    pub fn len(&self) -> usize {
+        self.radii.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.radii.is_empty()
+    }
+}
+
+/// A closed, outward mesh prepared for fitting and metrics.
+pub struct Solid {
+    pub mesh: TriMesh,
+    pub dist: Distance,
+    pub volume: f64,
+    pub area: f64,
+    pub lo: DVec3,
+    pub hi: DVec3,
+}
+
+impl Solid {
+    /// Takes a mesh already repaired ([`TriMesh::repaired`]).
+    pub fn new(mesh: TriMesh) -> Solid {
+        let dist = Distance::new(&mesh);
+        let (lo, hi) = mesh.bounds();
+        Solid { volume: mesh.volume(), area: mesh.area(), dist, mesh, lo, hi }
+    }
+    /// Depth below the surface (negative outside).
+    pub fn depth(&self, p: DVec3) -> f64 {
+        -self.dist.signed(p).0
+    }
+}
+
+/// Surface and interior samples at one spacing, with cached medial depths.
+struct Problem<'a> {
+    solid: &'a Solid,
+    spacing: f64,
+    points: Vec<DVec3>,
+    normals: Vec<DVec3>,
+    grid: PointGrid,
+    /// Surface samples in sweep order.
+    order: Vec<u32>,
+    inner: Vec<DVec3>,
+    inner_depth: Vec<f64>,
+    inner_grid: PointGrid,
+    inner_order: Vec<u32>,
+    /// (t, exact depth at q − t·n) of each sample's medial ball, when computed.
+    medial: Vec<Option<(f64, f64)>>,
+}
+
+/// Surface samples per sphere aimed at when only a count is given.
+const SAMPLES_PER_SPHERE: f64 = 160.0;
+const MAX_SAMPLES: f64 = 250_000.0;
+const CANDIDATES: usize = 12;
+
+impl<'a> Problem<'a> {
+    fn new(solid: &'a Solid, spacing: f64) -> Problem<'a> {
+        let spacing = spacing.max((solid.area / MAX_SAMPLES).sqrt());
+        let (points, normals) = surface_samples(&solid.mesh, spacing);
+        let grid = PointGrid::new(&points, 2.0 * spacing);
+        let axis = longest_axis(&points);
+        let by_axis = |pts: &[DVec3]| {
+            let mut o: Vec<u32> = (0..pts.len() as u32).collect();
+            o.sort_by(|a, b| pts[*a as usize].dot(axis).total_cmp(&pts[*b as usize].dot(axis)).then(a.cmp(b)));
+            o
+        };
+        let order = by_axis(&points);
+        let h = (2.0 * spacing).max((solid.volume / 30_000.0).cbrt());
+        let (inner, inner_depth) = interior_samples(&solid.dist, solid.lo, solid.hi, h);
+        let inner_grid = PointGrid::new(&inner, 2.0 * h);
+        let inner_order = by_axis(&inner);
+        let medial = vec![None; points.len()];
+        Problem { solid, spacing, points, normals, grid, order, inner, inner_depth, inner_grid, inner_order, medial }
+    }
+
+    /// The largest ball tangent at sample `i` (inward), up to radius `cap`: the shrinking
+    /// ball (Ma, Bae, Choi and Park 2012) with exact closest points. The ball tangent at q
+    /// through the surface point p nearest its centre is an upper bound, so the radius falls
+    /// monotonically to the medial ball, in a few steps.
+    fn medial(&mut self, i: usize, cap: f64) -> (f64, f64) {
+        if let Some(m) = self.medial[i] {
+            return m;
+        }
+        let (q, n) = (self.points[i], self.normals[i]);
+        // A ball counts as empty when the surface comes within a tenth of a sample spacing
+        // of it: near the medial axis the depth falls off only with the square of the
+        // distance from it, so an exact test would stop short on a faceted surface.
+        let slack = 0.1 * self.spacing;
+        let mut t = cap;
+        let mut out = (0.0, 0.0);
+        for _ in 0..32 {
+            let c = q - n * t;
+            let (sd, p) = self.solid.dist.signed(c);
+            let d = -sd;
+            if d >= t - slack {
+                out = (t, d);
+                break;
+            }
+            let w = q - p;
+            let along = n.dot(w);
+            let next = if along > 1e-15 { w.length_squared() / (2.0 * along) } else { 0.5 * t };
+            t = next.min(t).max(0.0);
+            if t < 1e-3 * slack {
+                break;
+            }
+        }
+        self.medial[i] = Some(out);
+        out
+    }
+}
+
+fn longest_axis(points: &[DVec3]) -> DVec3 {
+    let (lo, hi) = points.iter().fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+    let e = hi - lo;
+    if e.x >= e.y && e.x >= e.z {
+        DVec3::X
+    } else if e.y >= e.z {
+        DVec3::Y
+    } else {
+        DVec3::Z
+    }
+}
+
+/// The sphere an inside centre gets at tolerance ε, or None where it cannot stand.
+fn radius_at(c: DVec3, depth: f64, eps: f64, opts: &FitOptions) -> Option<f64> {
+    if depth <= 0.0 {
+        return None;
+    }
+    let mut r = (depth + eps).min(opts.max_radius_m);
+    for h in &opts.keep_in {
+        r = r.min(h.normal.dot(c) - h.offset);
+    }
+    if r <= 0.0 {
+        return None;
+    }
+    Some(r.max(opts.min_radius_m))
+}
+
+struct Cover<'p, 'a> {
+    p: &'p mut Problem<'a>,
+    eps: f64,
+    gap: f64,
+    done: Vec<bool>,
+    inner_done: Vec<bool>,
+    spheres: Spheres,
+    seeds: usize,
+}
+
+impl<'p, 'a> Cover<'p, 'a> {
+    /// Starts a cover at tolerance `eps` with a sphere on each seed.
+    fn new(p: &'p mut Problem<'a>, eps: f64, opts: &FitOptions) -> Cover<'p, 'a> {
+        let gap = (eps - COVER * p.spacing).max(0.25 * eps);
+        let mut c = Cover { done: vec![false; p.points.len()], inner_done: vec![false; p.inner.len()], p, eps, gap, spheres: Spheres::default(), seeds: 0 };
+        for s in &opts.seeds {
+            let d = c.p.solid.depth(*s);
+            if let Some(r) = radius_at(*s, d, eps, opts) {
+                c.place(*s, r);
+                c.seeds += 1;
+            }
+        }
+        c
+    }
+
+    fn gain(&self, c: DVec3, r: f64) -> usize {
+        let mut n = 0;
+        let reach = r + self.gap;
+        self.p.grid.near(c, reach, |i| n += usize::from(!self.done[i] && self.p.points[i].distance_squared(c) <= reach * reach));
+        self.p.inner_grid.near(c, r, |i| n += usize::from(!self.inner_done[i] && self.p.inner[i].distance_squared(c) <= r * r));
+        n
+    }
+
+    fn place(&mut self, c: DVec3, r: f64) {
+        let reach = r + self.gap;
+        let (points, done) = (&self.p.points, &mut self.done);
+        self.p.grid.near(c, reach, |i| {
+            if points[i].distance_squared(c) <= reach * reach {
+                done[i] = true;
+            }
+        });
+        let (inner, inner_done) = (&self.p.inner, &mut self.inner_done);
+        self.p.inner_grid.near(c, r, |i| {
+            if inner[i].distance_squared(c) <= r * r {
+                inner_done[i] = true;
+            }
+        });
+        self.spheres.centers.push(c);
+        self.spheres.radii.push(r);
+    }
+
+    /// The medial candidate of surface sample `i`.
+    fn candidate(&mut self, i: usize, opts: &FitOptions) -> Option<(DVec3, f64)> {
+        let cap = (0.5 * (self.p.solid.hi - self.p.solid.lo).length()).min(opts.max_radius_m);
+        let (mut t, mut d) = self.p.medial(i, cap);
+        if t <= 0.0 {
+            t = 0.25 * self.p.spacing;
+            d = self.p.solid.depth(self.p.points[i] - self.p.normals[i] * t);
+        }
+        if opts.max_radius_m.is_finite() && t > opts.max_radius_m - self.eps {
+            t = (opts.max_radius_m - self.eps).max(0.25 * self.p.spacing);
+            d = self.p.solid.depth(self.p.points[i] - self.p.normals[i] * t);
+        }
+        let c = self.p.points[i] - self.p.normals[i] * t;
+        radius_at(c, d, self.eps, opts).map(|r| (c, r))
+    }
+
+    /// Covers the surface, then the interior; false when more than `limit` spheres are needed.
+    fn run(&mut self, opts: &FitOptions, limit: usize) -> bool {
+        let order = self.p.order.clone();
+        for &a in &order {
+            let a = a as usize;
+            if self.done[a] {
+                continue;
+            }
+            let q = self.p.points[a];
+            let mut pool = vec![a];
+            let rho = self.p.medial[a].map(|m| m.0).unwrap_or(0.0).max(2.0 * self.p.spacing);
+            let mut near = Vec::new();
+            let (points, done) = (&self.p.points, &self.done);
+            self.p.grid.near(q, rho, |i| {
+                if i != a && !done[i] && points[i].distance_squared(q) <= rho * rho {
+                    near.push(i);
+                }
+            });
+            near.sort_unstable();
+            let stride = (near.len() / CANDIDATES).max(1);
+            pool.extend(near.iter().step_by(stride).take(CANDIDATES));
+            let mut best: Option<(usize, DVec3, f64)> = None;
+            for &i in &pool {
+                let Some((c, r)) = self.candidate(i, opts) else { continue };
+                if c.distance_squared(q) > (r + self.gap).powi(2) {
+                    continue;
+                }
+                let g = self.gain(c, r);
+                if best.is_none_or(|b| g > b.0) {
+                    best = Some((g, c, r));
+                }
+            }
+            match best {
+                Some((_, c, r)) => self.place(c, r),
+                None => self.done[a] = true, // cannot be covered (thinner than the minimum radius allows): the metrics say so
+            }
+            if self.spheres.len() > limit {
+                return false;
+            }
+        }
+        let order = self.p.inner_order.clone();
+        for &a in &order {
+            let a = a as usize;
+            if self.inner_done[a] {
+                continue;
+            }
+            let (q, d) = (self.p.inner[a], self.p.inner_depth[a]);
+            let mut near = vec![a];
+            let (inner, done) = (&self.p.inner, &self.inner_done);
+            self.p.inner_grid.near(q, d, |i| {
+                if i != a && !done[i] && inner[i].distance_squared(q) <= d * d {
+                    near.push(i);
+                }
+            });
+            near[1..].sort_unstable();
+            let stride = (near.len() / CANDIDATES).max(1);
+            let pool: Vec<usize> = std::iter::once(a).chain(near[1..].iter().copied().step_by(stride).take(CANDIDATES)).collect();
+            let mut best: Option<(usize, DVec3, f64)> = None;
+            for &i in &pool {
+                let c = self.p.inner[i];
+                let Some(r) = radius_at(c, self.p.inner_depth[i], self.eps, opts) else { continue };
+                if c.distance_squared(q) > r * r {
+                    continue;
+                }
+                let g = self.gain(c, r);
+                if best.is_none_or(|b| g > b.0) {
+                    best = Some((g, c, r));
+                }
+            }
+            match best {
+                Some((_, c, r)) => self.place(c, r),
+                None => self.inner_done[a] = true,
+            }
+            if self.spheres.len() > limit {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// How many spheres cover each sample.
+    fn counts(&self, keep: &[bool]) -> (Vec<u32>, Vec<u32>) {
+        let mut s = vec![0u32; self.p.points.len()];
+        let mut v = vec![0u32; self.p.inner.len()];
+        for k in (0..self.spheres.len()).filter(|&k| keep[k]) {
+            self.each_covered(k, |i| s[i] += 1, |i| v[i] += 1);
+        }
+        (s, v)
+    }
+
+    fn each_covered(&self, k: usize, mut surface: impl FnMut(usize), mut inner: impl FnMut(usize)) {
+        let (c, r) = (self.spheres.centers[k], self.spheres.radii[k]);
+        let reach = r + self.gap;
+        self.p.grid.near(c, reach, |i| {
+            if self.p.points[i].distance_squared(c) <= reach * reach {
+                surface(i)
+            }
+        });
+        self.p.inner_grid.near(c, r, |i| {
+            if self.p.inner[i].distance_squared(c) <= r * r {
+                inner(i)
+            }
+        });
+    }
+
+    /// Samples only sphere `k` covers.
+    fn unique(&self, k: usize, s: &[u32], v: &[u32]) -> usize {
+        let (mut a, mut b) = (0, 0);
+        self.each_covered(k, |i| a += usize::from(s[i] == 1), |i| b += usize::from(v[i] == 1));
+        a + b
+    }
+
+    /// Drops spheres (not seeds) whose samples all have other spheres, smallest first; then,
+    /// while more than `target` remain, the one covering fewest samples alone.
+    fn prune(&mut self, target: usize) {
+        let n = self.spheres.len();
+        let mut keep = vec![true; n];
+        let (mut s, mut v) = self.counts(&keep);
+        let mut by_size: Vec<usize> = (self.seeds..n).collect();
+        by_size.sort_by(|a, b| self.spheres.radii[*a].total_cmp(&self.spheres.radii[*b]).then(a.cmp(b)));
+        for k in by_size {
+            if self.unique(k, &s, &v) == 0 {
+                keep[k] = false;
+                self.each_covered(k, |i| s[i] -= 1, |i| v[i] -= 1);
+            }
+        }
+        while keep.iter().filter(|k| **k).count() > target {
+            let Some(k) = (self.seeds..n).filter(|&k| keep[k]).min_by_key(|&k| (self.unique(k, &s, &v), k)) else { break };
+            keep[k] = false;
+            self.each_covered(k, |i| s[i] -= 1, |i| v[i] -= 1);
+        }
+        let old = std::mem::take(&mut self.spheres);
+        for k in 0..n {
+            if keep[k] {
+                self.spheres.centers.push(old.centers[k]);
+                self.spheres.radii.push(old.radii[k]);
+            }
+        }
+    }
+}
+
+fn check(opts: &FitOptions, solid: &Solid) -> Result<()> {
+    let (lo, hi) = (opts.min_radius_m, opts.max_radius_m);
+    if !(lo >= 0.0 && lo.is_finite()) || !(hi > 0.0) || lo > hi {
+        return Err(Error::value(format!("radius limits [{lo}, {hi}] m: expected 0 ≤ min ≤ max, max > 0")));
+    }
+    for (i, s) in opts.seeds.iter().enumerate() {
+        if solid.depth(*s) <= 0.0 {
+            return Err(Error::value(format!("seed {i} at {s:?} is not inside the solid")));
+        }
+    }
+    Ok(())
+}
+
+fn cover(p: &mut Problem, eps: f64, opts: &FitOptions, limit: usize) -> Option<Spheres> {
+    let mut c = Cover::new(p, eps, opts);
+    if !c.run(opts, limit) {
+        return None;
+    }
+    c.prune(usize::MAX);
+    Some(c.spheres)
+}
+
+/// Fits spheres within `opts.tolerance_m`.
+pub fn fit(solid: &Solid, opts: &FitOptions) -> Result<Spheres> {
+    check(opts, solid)?;
+    let eps = opts.tolerance_m;
+    if !(eps > 0.0 && eps.is_finite()) {
+        return Err(Error::value(format!("tolerance {eps} m: expected a positive number")));
+    }
+    let mut p = Problem::new(solid, 0.8 * eps);
+    Ok(cover(&mut p, eps, opts, usize::MAX).expect("no limit"))
+}
+
+/// Fits exactly `n` spheres (seeds included) at the smallest tolerance that allows them;
+/// returns the spheres and that tolerance.
+pub fn fit_count(solid: &Solid, opts: &FitOptions, n: usize) -> Result<(Spheres, f64)> {
+    check(opts, solid)?;
+    if n == 0 || n < opts.seeds.len() {
+        return Err(Error::value(format!("sphere count {n}: expected at least 1 and at least the {} seeds", opts.seeds.len())));
+    }
+    let mut p = Problem::new(solid, (solid.area / (SAMPLES_PER_SPHERE * n as f64)).sqrt());
+    let size = (solid.hi - solid.lo).length();
+    // Below about twice the sample spacing the samples cannot tell tolerances apart: a
+    // solid that needs at most n spheres there gets that fit (fewer spheres than asked).
+    let floor = 2.0 * p.spacing;
+    if let Some(s) = cover(&mut p, floor, opts, n) {
+        return Ok((s, floor));
+    }
+    // Bisection on log ε for the smallest tolerance needing at most n spheres.
+    let (mut lo, mut hi) = (floor.ln(), size.ln());
+    let mut best_hi: Option<(Spheres, f64)> = None;
+    let mut best_lo: Option<(f64, usize)> = Some((floor, usize::MAX));
+    for _ in 0..12 {
+        let mid = 0.5 * (lo + hi);
+        match cover(&mut p, mid.exp(), opts, 2 * n) {
+            Some(s) if s.len() <= n => {
+                hi = mid;
+                best_hi = Some((s, mid.exp()));
+            }
+            other => {
+                lo = mid;
+                best_lo = Some((mid.exp(), other.map(|s| s.len()).unwrap_or(usize::MAX)));
+            }
+        }
+        if best_hi.as_ref().is_some_and(|b| b.0.len() * 50 >= n * 49) {
+            break;
+        }
+    }
+    // A tolerance that needs a few more than n, pruned to n, beats one that needs fewer.
+    if let (Some((eps, count)), Some(b)) = (best_lo, &best_hi) {
+        if b.0.len() < n && count <= 2 * n {
+            let mut c = Cover::new(&mut p, eps, opts);
+            if c.run(opts, usize::MAX) {
+                c.prune(n);
+                if c.spheres.len() == n {
+                    return Ok((c.spheres, eps));
+                }
+            }
+        }
+    }
+    best_hi.ok_or_else(|| Error::value(format!("no tolerance gives {n} spheres or fewer for this solid (radius limits too tight?)")))
+}
