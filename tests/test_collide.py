@@ -4,6 +4,7 @@ names and joint stops."""
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -14,6 +15,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import spherebody as sb
+
+# The folded forearms pass through each other: the deepest pair is named on the same side of
+# both arms (the pose is mirror-symmetric), the front or the back, with a depth.
+FOREARMS_CROSS = re.compile(r"left forearm \((front|back)\) overlaps right forearm \(\1\) by [0-9.]+ mm")
 
 BODY = sb.Body.default()
 SPH = BODY.spheres("full")
@@ -69,7 +74,7 @@ def test_crossed_arms_really_collide():
     state = BODY.forward(sb.arms_crossed_pose(BODY))
     assert not state.stop_violations()
     text = sb.contacts(state).text()
-    assert "left forearm (front) overlaps right forearm (front) by" in text
+    assert FOREARMS_CROSS.search(text), text
 
 
 @settings(max_examples=30)
@@ -193,7 +198,7 @@ def test_cli_contacts_pose_and_motion(tmp_path):
     pose = tmp_path / "p.json"
     sb.arms_crossed_pose(BODY).save(pose)
     r = subprocess.run([str(CLI), "contacts", str(pose)], capture_output=True, text=True)
-    assert r.returncode == 0 and "left forearm (front) overlaps right forearm (front)" in r.stdout
+    assert r.returncode == 0 and FOREARMS_CROSS.search(r.stdout), r.stdout
     r = subprocess.run([str(CLI), "contacts", str(pose), "--format", "json"], capture_output=True, text=True)
     assert json.loads(r.stdout)[0]["kind"] in ("overlap", "contact")
     seated = tmp_path / "s.json"

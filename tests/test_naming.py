@@ -13,13 +13,15 @@ quats = st.lists(st.floats(-1, 1), min_size=4, max_size=4).filter(lambda q: np.l
 
 
 def _surface_point(body, state, segment, local_direction, subpart=None):
-    """A world point on the segment's surface, on its sphere furthest along a local direction."""
+    """A world point on the segment's surface, furthest along a local direction."""
     sph = body.spheres(state.level)
     s = body.segment_index(segment)
     mine = sph["segment"] == s
     if subpart is not None:
         mine &= np.array(sph["subpart"], dtype=object) == subpart
-    k = np.flatnonzero(mine)[np.argmax(sph["center"][mine] @ local_direction)]
+    # The sphere whose surface reaches furthest that way: its extreme point is on the union's
+    # surface (a smaller sphere's could be buried in a neighbour).
+    k = np.flatnonzero(mine)[np.argmax(sph["center"][mine] @ local_direction + sph["radius"][mine])]
     m = state.transform(segment)
     c, r = state.spheres[k, :3], state.spheres[k, 3]
     return c + r * (m[:3, :3] @ local_direction)

@@ -65,7 +65,9 @@ fn looks_like_a_person_at_rest() {
         let sole = -extent("l_foot", &|s| -(s[2] - s[3]));
         assert!(sole.abs() < 0.015, "{level}: sole at {sole}");
         let shoulder_width = extent("l_upper_arm", &|s| s[1] + s[3]) + extent("r_upper_arm", &|s| -(s[1] - s[3]));
-        assert!((0.38..0.55).contains(&shoulder_width), "{level}: shoulders {shoulder_width}");
+        // The coarse level's spheres may stand out by its tolerance (tens of millimetres).
+        let widest = if level == "coarse" { 0.62 } else { 0.55 };
+        assert!((0.38..widest).contains(&shoulder_width), "{level}: shoulders {shoulder_width}");
         let hand_low = -extent("r_hand", &|s| -(s[2] - s[3]));
         assert!((0.6..0.85).contains(&hand_low), "{level}: fingertips at {hand_low}");
         let toe = extent("r_foot", &|s| s[0] + s[3]);

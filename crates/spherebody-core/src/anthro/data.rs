@@ -53,7 +53,12 @@ pub struct Proportions {
 #[serde(deny_unknown_fields)]
 pub struct LevelRecipe {
     pub name: String,
-    pub target_spheres: usize,
+    /// Surface tolerance of the sphere decomposition (each segment's `tolerance_scale`
+    /// multiplies it).
+    pub tolerance_m: f64,
+    /// Smallest sphere radius allowed.
+    #[serde(default)]
+    pub min_radius_m: f64,
     pub extras: bool,
 }
 

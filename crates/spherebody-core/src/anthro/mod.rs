@@ -326,7 +326,7 @@ pub fn default_body(opts: BodyOptions) -> Result<BodyModel> {
     let mut tolerances = Vec::new();
     for l in &a.levels {
         let (level, tol) = build_level(l, &inst, &sizes)?;
-        tolerances.push(format!("{} {} spheres at ripple tolerance {:.1} mm", l.name, level.spheres.len(), tol * 1e3));
+        tolerances.push(format!("{} {} spheres fitted at surface tolerance {:.1} mm", l.name, level.spheres.len(), tol * 1e3));
         levels.push(level);
     }
     let spec = ModelSpec {
@@ -431,9 +431,17 @@ fn stop_spec(s: &StopRecipe, axis_in_child: DVec3, right: bool) -> Result<JointS
     }
 }
 
-fn level_spheres(inst: &[Instance], sizes: &Sizes, tol: f64, extras: bool) -> Result<Vec<SphereSpec>> {
+/// Each segment's spheres at a level: the decomposition of its sections at the level's
+/// tolerance (a left or midline segment is fitted once; its right twin is the mirror).
+fn level_spheres(l: &data::LevelRecipe, inst: &[Instance], sizes: &Sizes) -> Result<Vec<SphereSpec>> {
+    let fits: Vec<Vec<sections::Fitted>> = {
+        use rayon::prelude::*;
+        inst.par_iter()
+            .map(|s| if s.right { Ok(Vec::new()) } else { s.shape.fit(l.tolerance_m, l.min_radius_m) })
+            .collect::<Result<_>>()?
+    };
     let mut out = Vec::new();
-    for s in inst {
+    for (k, s) in inst.iter().enumerate() {
         let r = s.recipe;
         let label = |l: &Option<data::Label>| -> Result<(Option<String>, Option<Direction>)> {
             match l {
@@ -445,7 +453,8 @@ fn level_spheres(inst: &[Instance], sizes: &Sizes, tol: f64, extras: bool) -> Re
             }
         };
         let (start, end) = (label(&r.label_start)?, label(&r.label_end)?);
-        for g in s.shape.spheres(tol) {
+        let own = if s.right { inst.iter().position(|t| !t.right && t.recipe.name == r.name).unwrap_or(k) } else { k };
+        for g in &fits[own] {
             let (subpart, subpart_direction) = match g.end {
                 0 => start.clone(),
                 2 => end.clone(),
@@ -453,7 +462,7 @@ fn level_spheres(inst: &[Instance], sizes: &Sizes, tol: f64, extras: bool) -> Re
             };
             out.push(SphereSpec { segment: s.name.clone(), center: s.place(g.center - s.cm), radius: g.radius, subpart, subpart_direction });
         }
-        if extras {
+        if l.extras {
             for e in &r.extras {
                 let d = direction(&e.direction)?;
                 out.push(SphereSpec {
@@ -469,24 +478,6 @@ fn level_spheres(inst: &[Instance], sizes: &Sizes, tol: f64, extras: bool) -> Re
     Ok(out)
 }
 
-/// Finds the ripple tolerance whose sphere count is closest to the level's target
-/// (bisection on a log scale; the count falls as the tolerance grows).
 fn build_level(l: &data::LevelRecipe, inst: &[Instance], sizes: &Sizes) -> Result<(LevelSpec, f64)> {
-    let (mut lo, mut hi) = (1e-5f64.ln(), 0.2f64.ln());
-    let count = |tol: f64| level_spheres(inst, sizes, tol, l.extras).map(|v| v.len());
-    let mut best = (usize::MAX, hi.exp());
-    for _ in 0..60 {
-        let mid = 0.5 * (lo + hi);
-        let n = count(mid.exp())?;
-        let err = n.abs_diff(l.target_spheres);
-        if err < best.0 || (err == best.0 && mid.exp() > best.1) {
-            best = (err, mid.exp());
-        }
-        if n > l.target_spheres {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    Ok((LevelSpec { name: l.name.clone(), spheres: level_spheres(inst, sizes, best.1, l.extras)? }, best.1))
+    Ok((LevelSpec { name: l.name.clone(), spheres: level_spheres(l, inst, sizes)? }, l.tolerance_m))
 }

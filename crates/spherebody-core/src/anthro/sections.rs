@@ -1,18 +1,16 @@
-//! Elliptical cross-sections along a segment's axis, and the simple sphere generator that
-//! turns them into layers of spheres (a later sphere decomposition replaces the generator;
-//! the sections stay as its input).
+//! Elliptical cross-sections along a segment's axis, kept as the input of the sphere
+//! decomposition ([`crate::decompose`]) that gives the default body its spheres.
 //!
-//! Each layer is a row of equal spheres across the section's major axis; for semi-axes
-//! a ≥ b the layer radius is min(a, b + ε), so a sphere stands out of the section's thin
-//! side by at most the tolerance ε (round sections get one sphere of their radius, flat ones
-//! a row of spheres as thick as ε allows). Neighbouring spheres of radius r are spaced so that the
-//! ripple between them is at most the level's tolerance ε: s = 2·√(2rε − ε²), kept within
-//! [0.3 r, 2 r], along the axis (evenly in ripple-normalised arc length) and across each
-//! layer; so large parts get spheres far apart in metres but close relative to their size,
-//! as a surface tolerance needs. A sphere is centred exactly on each joint end
-//! (the seed: a sphere at the joint makes adjoining segments join at any angle) and inset by
-//! its radius at free ends.
+//! A segment's solid is the ruled loft of its sections (linear between them, as the data
+//! means), rounded at both ends by an ellipsoidal dome of depth equal to the end section's
+//! smaller semi-axis: beyond a joint end, so that the sphere centred exactly on the joint
+//! (the seed: it makes adjoining segments join smoothly at any angle) lies inside the solid
+//! up to the tolerance; within a free end (vertex, fingertips, heel, toes), so that the
+//! body keeps its measured length.
 
+use crate::decompose::loft::loft_rings;
+use crate::decompose::{fit, FitOptions, HalfSpace, Solid};
+use crate::error::Result;
 use glam::DVec3;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -44,14 +42,19 @@ pub struct SegmentShape {
     pub flat_below: bool,
 }
 
-/// One generated sphere, in the stage frame at rest.
+/// One fitted sphere, in the stage frame at rest.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Generated {
+pub struct Fitted {
     pub center: DVec3,
     pub radius: f64,
-    /// 0 for the first layer, 2 for the last, 1 between.
+    /// 0 where the sphere reaches (within the tolerance) the first end, 2 the last, 1 neither.
     pub end: u8,
 }
+
+/// Points around each ring of the lofted solid.
+pub const RING_POINTS: usize = 48;
+/// Rings per end dome.
+const DOME_RINGS: usize = 6;
 
 const SAMPLES: usize = 256;
 
@@ -92,12 +95,6 @@ impl SegmentShape {
         self.from + self.axis() * (at * self.span()) + self.eu * ((s.su + u) * s.au) + self.ev * ((s.sv + v) * s.av)
     }
 
-    /// Layer radius for a section at ripple tolerance `tol`.
-    pub fn layer_radius(&self, s: &Section, tol: f64) -> f64 {
-        let (a, b) = (s.au.max(s.av), s.au.min(s.av));
-        (b + tol * self.tolerance_scale).min(a)
-    }
-
     /// Volume of the elliptic stack and its centroid (stage frame).
     pub fn volume_centroid(&self) -> (f64, DVec3) {
         let (a0, a1) = (self.sections[0].at, self.sections[self.sections.len() - 1].at);
@@ -113,78 +110,98 @@ impl SegmentShape {
         (vol, if vol > 0.0 { moment / vol } else { self.from })
     }
 
-    /// Spacing between neighbouring spheres of radius `r` for ripple tolerance `tol`.
-    pub fn spacing(&self, r: f64, tol: f64) -> f64 {
-        let tol = (tol * self.tolerance_scale).min(r);
-        let s = 2.0 * (2.0 * r * tol - tol * tol).sqrt();
-        s.clamp(0.3 * r, 2.0 * r)
+    /// The ring of the section at `at`, its semi-axes scaled by `scale` (0: the centre).
+    fn ring(&self, at: f64, scale: f64) -> Vec<DVec3> {
+        if scale <= 1e-9 {
+            return vec![self.point(at, 0.0, 0.0)];
+        }
+        (0..RING_POINTS).map(|i| {
+            let t = std::f64::consts::TAU * i as f64 / RING_POINTS as f64;
+            self.point(at, scale * t.cos(), scale * t.sin())
+        }).collect()
     }
 
-    /// Layer positions (`at` values) for a ripple tolerance (metres).
-    pub fn layers(&self, tol: f64) -> Vec<f64> {
-        let span = self.span();
+    /// Dome depth at an end section, as a fraction of the span.
+    fn dome(&self, at: f64, free: bool) -> f64 {
+        let s = self.at(at);
         let (a0, a1) = (self.sections[0].at, self.sections[self.sections.len() - 1].at);
-        // At a free end, the end layer sits where its sphere just reaches the end:
-        // |end − at|·span = r(at), found by fixed-point iteration (r varies slowly).
-        let inset = |edge: f64, sign: f64| {
-            let mut at = edge;
-            for _ in 0..32 {
-                at = edge + sign * self.layer_radius(&self.at(at), tol) / span;
-            }
-            at
-        };
-        let start = if self.free_start { inset(a0, 1.0) } else { a0 };
-        let end = if self.free_end { inset(a1, -1.0) } else { a1 };
-        if end <= start {
-            return vec![0.5 * (a0 + a1)];
+        let d = s.au.min(s.av) / self.span();
+        if free {
+            d.min(0.5 * (a1 - a0))
+        } else {
+            d
         }
-        let d = (end - start) / SAMPLES as f64;
-        let mut cumulative = vec![0.0; SAMPLES + 1];
-        for i in 0..SAMPLES {
-            let r = self.layer_radius(&self.at(start + (i as f64 + 0.5) * d), tol);
-            cumulative[i + 1] = cumulative[i] + d * span / self.spacing(r, tol);
-        }
-        let total = cumulative[SAMPLES];
-        let n = (total.round() as usize).max(1);
-        let mut out = Vec::with_capacity(n + 1);
-        let mut i = 0;
-        for k in 0..=n {
-            let target = total * k as f64 / n as f64;
-            while i < SAMPLES - 1 && cumulative[i + 1] < target {
-                i += 1;
-            }
-            let seg = cumulative[i + 1] - cumulative[i];
-            let t = if seg > 0.0 { ((target - cumulative[i]) / seg).clamp(0.0, 1.0) } else { 0.0 };
-            out.push(start + (i as f64 + t) * d);
-        }
-        out[0] = start;
-        out[n] = end;
-        out
     }
 
-    /// The spheres for a ripple tolerance (metres).
-    pub fn spheres(&self, tol: f64) -> Vec<Generated> {
-        let layers = self.layers(tol);
-        let last = layers.len() - 1;
-        let mut out = Vec::new();
-        for (li, &at) in layers.iter().enumerate() {
-            let s = self.at(at);
-            let r = self.layer_radius(&s, tol);
-            let (a, major_u) = if s.au >= s.av { (s.au, true) } else { (s.av, false) };
-            let reach = a - r;
-            let n = 1 + (2.0 * reach / self.spacing(r, tol)).round() as usize;
-            let end = if li == 0 { 0 } else if li == last { 2 } else { 1 };
-            for k in 0..n {
-                let t = if n == 1 { 0.0 } else { -1.0 + 2.0 * k as f64 / (n - 1) as f64 };
-                let off = t * reach;
-                let (u, v) = if major_u { (off / s.au, 0.0) } else { (0.0, off / s.av) };
-                let mut center = self.point(at, u, v);
-                if self.flat_below && r > s.au {
-                    center += self.eu * (r - s.au);
-                }
-                out.push(Generated { center, radius: r, end });
+    /// The rings of the solid, first end to last, apexes included.
+    pub fn rings(&self) -> Vec<Vec<DVec3>> {
+        let (a0, a1) = (self.sections[0].at, self.sections[self.sections.len() - 1].at);
+        let (d0, d1) = (self.dome(a0, self.free_start), self.dome(a1, self.free_end));
+        let phi = |k: usize| std::f64::consts::FRAC_PI_2 * k as f64 / DOME_RINGS as f64;
+        let mut rings = Vec::new();
+        // First end: from the apex towards the body of the segment.
+        for k in (1..=DOME_RINGS).rev() {
+            let (s, c) = phi(k).sin_cos();
+            if self.free_start {
+                let at = a0 + d0 * (1.0 - s);
+                rings.push(self.ring(at, c));
+            } else {
+                let mut r = self.ring(a0, c);
+                r.iter_mut().for_each(|p| *p -= self.axis() * (d0 * s * self.span()));
+                rings.push(r);
             }
         }
-        out
+        let inner = (if self.free_start { a0 + d0 } else { a0 }, if self.free_end { a1 - d1 } else { a1 });
+        rings.push(self.ring(inner.0, 1.0));
+        for sec in &self.sections {
+            if sec.at > inner.0 + 1e-9 && sec.at < inner.1 - 1e-9 {
+                rings.push(self.ring(sec.at, 1.0));
+            }
+        }
+        rings.push(self.ring(inner.1, 1.0));
+        for k in 1..=DOME_RINGS {
+            let (s, c) = phi(k).sin_cos();
+            if self.free_end {
+                rings.push(self.ring(a1 - d1 * (1.0 - s), c));
+            } else {
+                let mut r = self.ring(a1, c);
+                r.iter_mut().for_each(|p| *p += self.axis() * (d1 * s * self.span()));
+                rings.push(r);
+            }
+        }
+        rings
+    }
+
+    /// The solid to decompose.
+    pub fn solid(&self) -> Result<Solid> {
+        Ok(Solid::new(loft_rings(&self.rings(), false, "segment sections")?))
+    }
+
+    /// Spheres within `tol` (metres, before this segment's scale), one centred exactly on
+    /// each joint end.
+    pub fn fit(&self, tol: f64, min_radius: f64) -> Result<Vec<Fitted>> {
+        let solid = self.solid()?;
+        let mut seeds = Vec::new();
+        if !self.free_start {
+            seeds.push(self.from);
+        }
+        if !self.free_end {
+            seeds.push(self.to);
+        }
+        let keep_in = if self.flat_below { vec![HalfSpace { normal: self.eu, offset: self.eu.dot(self.from) }] } else { Vec::new() };
+        // A tolerance beyond the segment's largest semi-axis would let a few small
+        // spheres pass for the whole segment: cap it there (coarse levels).
+        let largest = self.sections.iter().map(|s| s.au.max(s.av)).fold(0.0, f64::max);
+        let tolerance_m = (tol * self.tolerance_scale).min(largest);
+        let opts = FitOptions { tolerance_m, min_radius_m: min_radius, max_radius_m: f64::INFINITY, seeds, keep_in };
+        let spheres = fit(&solid, &opts)?;
+        let (axis, span) = (self.axis(), self.span());
+        Ok(spheres.centers.iter().zip(&spheres.radii).map(|(c, r)| {
+            let a = (*c - self.from).dot(axis);
+            // A sphere reaching within the tolerance of an end plane belongs to that end.
+            let reach = opts.tolerance_m;
+            let end = if a - r <= reach && a <= span - a { 0 } else if span - a - r <= reach { 2 } else { 1 };
+            Fitted { center: *c, radius: *r, end }
+        }).collect())
     }
 }

@@ -3,11 +3,13 @@
 //!
 //! The goal is a union U of spheres whose Hausdorff distance to the solid S is at most ε:
 //! nothing of U lies more than ε outside S (protrusion), and no point of S lies more than ε
-//! from U (gap). Protrusion is met exactly by construction: a sphere centred at an inside
-//! point c at depth d(c) gets radius d(c) + ε, and the ball of radius d(c) lies in S, so the
-//! larger one lies within ε of it. The gap is met at samples: surface samples (spread
-//! by area, spacing s) must lie within g = ε − 0.75 s of a sphere (every surface point is
-//! within 0.75 s of a sample), and interior lattice points must lie inside one.
+//! from U (gap). The budget is split evenly. Surface samples (spread by area, spacing s;
+//! every surface point is within 0.75 s of one) must lie within g = ε − 0.75 s of a sphere,
+//! and interior lattice points inside one, so the gap is at most ε. A sphere centred at an
+//! inside point c at depth d(c) gets radius d(c) + g: the ball of radius d(c) lies in S, so
+//! the sphere lies within g < ε of it, exactly, by construction. Growing by g rather than ε
+//! keeps the union as close outside the surface as inside it: the band a sphere covers is
+//! the same for a given g + growth, and the body does not look bloated.
 //!
 //! Candidates are medial balls: for a surface sample q with outward normal n, the largest
 //! ball tangent at q (centre q − t·n, found by bisection on the exact signed distance),
@@ -109,11 +111,14 @@ struct Problem<'a> {
 /// Surface samples per sphere aimed at when only a count is given.
 const SAMPLES_PER_SPHERE: f64 = 160.0;
 const MAX_SAMPLES: f64 = 250_000.0;
+const MIN_SAMPLES: f64 = 2_000.0;
 const CANDIDATES: usize = 12;
 
 impl<'a> Problem<'a> {
     fn new(solid: &'a Solid, spacing: f64) -> Problem<'a> {
-        let spacing = spacing.max((solid.area / MAX_SAMPLES).sqrt());
+        // At least MIN_SAMPLES on the surface (a tolerance as large as the solid would
+        // otherwise leave a handful) and at most MAX_SAMPLES.
+        let spacing = spacing.min((solid.area / MIN_SAMPLES).sqrt()).max((solid.area / MAX_SAMPLES).sqrt());
         let (points, normals) = surface_samples(&solid.mesh, spacing);
         let grid = PointGrid::new(&points, 2.0 * spacing);
         let axis = longest_axis(&points);
@@ -123,7 +128,7 @@ impl<'a> Problem<'a> {
             o
         };
         let order = by_axis(&points);
-        let h = (2.0 * spacing).max((solid.volume / 30_000.0).cbrt());
+        let h = (2.0 * spacing).min((solid.volume / 2_000.0).cbrt()).max((solid.volume / 30_000.0).cbrt());
         let (inner, inner_depth) = interior_samples(&solid.dist, solid.lo, solid.hi, h);
         let inner_grid = PointGrid::new(&inner, 2.0 * h);
         let inner_order = by_axis(&inner);
@@ -140,10 +145,12 @@ impl<'a> Problem<'a> {
             return m;
         }
         let (q, n) = (self.points[i], self.normals[i]);
-        // A ball counts as empty when the surface comes within a tenth of a sample spacing
-        // of it: near the medial axis the depth falls off only with the square of the
-        // distance from it, so an exact test would stop short on a faceted surface.
-        let slack = 0.1 * self.spacing;
+        // A ball counts as empty when the surface comes within half a sample spacing of it:
+        // near the medial axis the depth falls off only with the square of the distance
+        // from it, and on a faceted surface the exact medial balls of most points are small
+        // (each facet edge starts a branch of the medial axis). The sphere placed is exact
+        // whatever the slack: its radius comes from the exact depth of its centre.
+        let slack = 0.5 * self.spacing;
         let mut t = cap;
         let mut out = (0.0, 0.0);
         for _ in 0..32 {
@@ -179,12 +186,13 @@ fn longest_axis(points: &[DVec3]) -> DVec3 {
     }
 }
 
-/// The sphere an inside centre gets at tolerance ε, or None where it cannot stand.
-fn radius_at(c: DVec3, depth: f64, eps: f64, opts: &FitOptions) -> Option<f64> {
+/// The sphere an inside centre gets when spheres grow `grow` beyond their depth, or None
+/// where it cannot stand.
+fn radius_at(c: DVec3, depth: f64, grow: f64, opts: &FitOptions) -> Option<f64> {
     if depth <= 0.0 {
         return None;
     }
-    let mut r = (depth + eps).min(opts.max_radius_m);
+    let mut r = (depth + grow).min(opts.max_radius_m);
     for h in &opts.keep_in {
         r = r.min(h.normal.dot(c) - h.offset);
     }
@@ -196,7 +204,9 @@ fn radius_at(c: DVec3, depth: f64, eps: f64, opts: &FitOptions) -> Option<f64> {
 
 struct Cover<'p, 'a> {
     p: &'p mut Problem<'a>,
-    eps: f64,
+    /// How far spheres reach beyond their depth (the protrusion bound).
+    grow: f64,
+    /// How far from a sphere a surface sample may lie.
     gap: f64,
     done: Vec<bool>,
     inner_done: Vec<bool>,
@@ -208,10 +218,13 @@ impl<'p, 'a> Cover<'p, 'a> {
     /// Starts a cover at tolerance `eps` with a sphere on each seed.
     fn new(p: &'p mut Problem<'a>, eps: f64, opts: &FitOptions) -> Cover<'p, 'a> {
         let gap = (eps - COVER * p.spacing).max(0.25 * eps);
-        let mut c = Cover { done: vec![false; p.points.len()], inner_done: vec![false; p.inner.len()], p, eps, gap, spheres: Spheres::default(), seeds: 0 };
+        // Interior points within the gap of the surface may lie outside the union, as the
+        // surface itself may: only deeper ones must be inside a sphere.
+        let inner_done = p.inner_depth.iter().map(|&d| d <= gap).collect();
+        let mut c = Cover { done: vec![false; p.points.len()], inner_done, p, grow: gap, gap, spheres: Spheres::default(), seeds: 0 };
         for s in &opts.seeds {
             let d = c.p.solid.depth(*s);
-            if let Some(r) = radius_at(*s, d, eps, opts) {
+            if let Some(r) = radius_at(*s, d, gap, opts) {
                 c.place(*s, r);
                 c.seeds += 1;
             }
@@ -253,12 +266,12 @@ impl<'p, 'a> Cover<'p, 'a> {
             t = 0.25 * self.p.spacing;
             d = self.p.solid.depth(self.p.points[i] - self.p.normals[i] * t);
         }
-        if opts.max_radius_m.is_finite() && t > opts.max_radius_m - self.eps {
-            t = (opts.max_radius_m - self.eps).max(0.25 * self.p.spacing);
+        if opts.max_radius_m.is_finite() && t > opts.max_radius_m - self.grow {
+            t = (opts.max_radius_m - self.grow).max(0.25 * self.p.spacing);
             d = self.p.solid.depth(self.p.points[i] - self.p.normals[i] * t);
         }
         let c = self.p.points[i] - self.p.normals[i] * t;
-        radius_at(c, d, self.eps, opts).map(|r| (c, r))
+        radius_at(c, d, self.grow, opts).map(|r| (c, r))
     }
 
     /// Covers the surface, then the interior; false when more than `limit` spheres are needed.
@@ -282,9 +295,12 @@ impl<'p, 'a> Cover<'p, 'a> {
             near.sort_unstable();
             let stride = (near.len() / CANDIDATES).max(1);
             pool.extend(near.iter().step_by(stride).take(CANDIDATES));
-            let mut best: Option<(usize, DVec3, f64)> = None;
+            let mut cands: Vec<(DVec3, f64)> = Vec::with_capacity(pool.len() + CANDIDATES);
             for &i in &pool {
-                let Some((c, r)) = self.candidate(i, opts) else { continue };
+                cands.extend(self.candidate(i, opts));
+            }
+            let mut best: Option<(usize, DVec3, f64)> = None;
+            for (c, r) in cands {
                 if c.distance_squared(q) > (r + self.gap).powi(2) {
                     continue;
                 }
@@ -321,7 +337,7 @@ impl<'p, 'a> Cover<'p, 'a> {
             let mut best: Option<(usize, DVec3, f64)> = None;
             for &i in &pool {
                 let c = self.p.inner[i];
-                let Some(r) = radius_at(c, self.p.inner_depth[i], self.eps, opts) else { continue };
+                let Some(r) = radius_at(c, self.p.inner_depth[i], self.grow, opts) else { continue };
                 if c.distance_squared(q) > r * r {
                     continue;
                 }
@@ -360,7 +376,7 @@ impl<'p, 'a> Cover<'p, 'a> {
             }
         });
         self.p.inner_grid.near(c, r, |i| {
-            if self.p.inner[i].distance_squared(c) <= r * r {
+            if self.p.inner_depth[i] > self.gap && self.p.inner[i].distance_squared(c) <= r * r {
                 inner(i)
             }
         });
@@ -431,7 +447,7 @@ pub fn fit(solid: &Solid, opts: &FitOptions) -> Result<Spheres> {
     if !(eps > 0.0 && eps.is_finite()) {
         return Err(Error::value(format!("tolerance {eps} m: expected a positive number")));
     }
-    let mut p = Problem::new(solid, 0.8 * eps);
+    let mut p = Problem::new(solid, 0.5 * eps);
     Ok(cover(&mut p, eps, opts, usize::MAX).expect("no limit"))
 }
 

@@ -6,6 +6,7 @@ use crate::collide::Polygon;
 use crate::error::{Error, Result};
 use crate::io::files::read_text;
 use crate::io::model_json::parse_json;
+use crate::io::obj::parse_obj;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -51,49 +52,19 @@ pub fn environment_to_json(polygons: &[Polygon]) -> String {
     serde_json::to_string_pretty(&file).expect("environments serialise") + "\n"
 }
 
-/// Wavefront OBJ: `v`, `f` (1-based or negative indices, `i/t/n` forms), `g`, `o`, `usemtl`;
-/// other statements are ignored. Errors name `file:line`.
+/// Wavefront OBJ ([`parse_obj`]): each face a polygon named by its group, object or
+/// material, else "face N".
 pub fn environment_from_obj(text: &str, origin: &str) -> Result<Vec<Polygon>> {
-    let mut vertices: Vec<DVec3> = Vec::new();
-    let (mut group, mut object, mut material) = (None::<String>, None::<String>, None::<String>);
-    let mut out = Vec::new();
-    for (n, raw) in text.lines().enumerate() {
-        let at = || format!("{origin}:{}", n + 1);
-        let line = raw.split('#').next().unwrap_or("").trim();
-        let mut words = line.split_whitespace();
-        match words.next() {
-            Some("v") => {
-                let xyz: Vec<f64> = words.take(3).map(|w| w.parse::<f64>()).collect::<std::result::Result<_, _>>().map_err(|_| Error::Parse { location: at(), message: format!("expected 'v x y z', got '{line}'") })?;
-                if xyz.len() != 3 || xyz.iter().any(|v| !v.is_finite()) {
-                    return Err(Error::Parse { location: at(), message: format!("expected 'v x y z' with finite numbers, got '{line}'") });
-                }
-                vertices.push(DVec3::new(xyz[0], xyz[1], xyz[2]));
-            }
-            Some("f") => {
-                let mut face = Vec::new();
-                for w in words {
-                    let idx = w.split('/').next().unwrap_or("");
-                    let i: i64 = idx.parse().map_err(|_| Error::Parse { location: at(), message: format!("bad vertex index '{w}'") })?;
-                    let k = if i > 0 { i - 1 } else { vertices.len() as i64 + i };
-                    let v = usize::try_from(k).ok().and_then(|k| vertices.get(k)).ok_or_else(|| Error::Parse {
-                        location: at(),
-                        message: format!("vertex index {i} is out of range (1..={} defined so far)", vertices.len()),
-                    })?;
-                    face.push(*v);
-                }
-                let name = group.clone().or_else(|| object.clone()).or_else(|| material.clone()).unwrap_or_else(|| format!("face {}", out.len() + 1));
-                out.push(Polygon::new(&name, face, None).map_err(|e| Error::Parse { location: at(), message: e.to_string() })?);
-            }
-            Some("g") => group = Some(words.collect::<Vec<_>>().join(" ")).filter(|s| !s.is_empty()),
-            Some("o") => object = Some(words.collect::<Vec<_>>().join(" ")).filter(|s| !s.is_empty()),
-            Some("usemtl") => material = Some(words.collect::<Vec<_>>().join(" ")).filter(|s| !s.is_empty()),
-            _ => {}
-        }
-    }
-    if out.is_empty() {
-        return Err(Error::Parse { location: origin.to_string(), message: "no faces".into() });
-    }
-    Ok(out)
+    let obj = parse_obj(text, origin)?;
+    obj.faces
+        .iter()
+        .enumerate()
+        .map(|(k, f)| {
+            let name = f.name.clone().unwrap_or_else(|| format!("face {}", k + 1));
+            Polygon::new(&name, f.indices.iter().map(|&i| obj.vertices[i]).collect(), None)
+                .map_err(|e| Error::Parse { location: format!("{origin}:{}", f.line), message: e.to_string() })
+        })
+        .collect()
 }
 
 /// Reads an environment: `.obj` as OBJ, anything else as the JSON format.

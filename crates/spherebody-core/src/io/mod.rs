@@ -5,7 +5,9 @@
 pub mod environment;
 pub mod files;
 pub mod model_json;
+pub mod mesh_files;
 pub mod motion_json;
+pub mod obj;
 pub mod png_out;
 pub mod pose_json;
 
