@@ -8,7 +8,7 @@ export VIRTUAL_ENV := $(CURDIR)/$(VENV)
 RUST_SOURCES := $(shell find crates -name '*.rs' -o -name '*.json' -o -name Cargo.toml) Cargo.toml Cargo.lock
 PY_SOURCES   := $(shell find python -name '*.py' -o -name '*.pyi') pyproject.toml
 
-.PHONY: demo test build rust-test py-test bench golden clean
+.PHONY: demo test build rust-test py-test bench golden model clean
 
 $(STAMPS)/venv: constraints.txt
 	@command -v cargo >/dev/null || { echo "cargo not found: install Rust (https://rustup.rs)"; exit 2; }
@@ -36,7 +36,7 @@ test: build rust-test py-test
 
 # Peers for the display benchmark (not needed by the tests).
 $(STAMPS)/bench-deps: $(STAMPS)/venv
-	$(BIN)/pip install -q --disable-pip-version-check -c constraints.txt skia-python aggdraw moderngl bvhio
+	$(BIN)/pip install -q --disable-pip-version-check -c constraints.txt skia-python aggdraw moderngl bvhio morphit-rs
 	@touch $@
 
 bench: build $(STAMPS)/bench-deps
@@ -44,6 +44,12 @@ bench: build $(STAMPS)/bench-deps
 	cd bench && ../$(BIN)/python collide_bench.py
 	$(BIN)/python bench/render_bench.py
 	$(BIN)/python bench/bvh_bench.py
+	$(BIN)/python bench/fit_bench.py
+
+# Refit the reference adults' committed models (crates/spherebody-core/data/default-*.json)
+# after a change to the anthropometric data or to the sphere decomposition.
+model:
+	cargo run --release --locked -q -p spherebody-core --example write_default_models
 
 # Rewrite the golden images of tests/test_golden.py (look at them before committing).
 golden: build

@@ -95,5 +95,17 @@ fn subparts_are_named() {
 
 #[test]
 fn building_is_deterministic() {
-    assert_eq!(body(Sex::Male), body(Sex::Male));
+    let tall = || default_body(BodyOptions { sex: Sex::Female, stature_m: Some(1.9), mass_kg: None }).unwrap();
+    assert_eq!(tall(), tall());
+}
+
+#[test]
+fn the_committed_models_are_a_fresh_rebuild() {
+    // `make model` rewrites data/default-*.json; this fails if the data or the fit changed
+    // without it, or if the fit stopped being deterministic.
+    for sex in [Sex::Male, Sex::Female] {
+        let committed = default_body(BodyOptions { sex, ..BodyOptions::default() }).unwrap();
+        let fresh = spherebody_core::anthro::build_default_body(BodyOptions { sex, ..BodyOptions::default() }).unwrap();
+        assert_eq!(committed, fresh, "{}: run `make model`", sex.name());
+    }
 }

@@ -65,6 +65,20 @@ impl PyBody {
         model_json::save_model(&self.model, &path).py_err()
     }
 
+    /// The model as MuJoCo MJCF: a body per segment, sphere geoms, ball joints limited to
+    /// the stops' largest rotation, a free joint at the root.
+    #[pyo3(signature = (level="full"))]
+    fn to_mjcf(&self, level: &str) -> PyResult<String> {
+        Ok(spherebody_core::io::export::to_mjcf(&self.model, self.model.level_index(level).py_err()?))
+    }
+
+    /// The model as URDF: a link per segment with sphere collisions; each ball joint as
+    /// three revolute joints, the root as a floating joint.
+    #[pyo3(signature = (level="full"))]
+    fn to_urdf(&self, level: &str) -> PyResult<String> {
+        Ok(spherebody_core::io::export::to_urdf(&self.model, self.model.level_index(level).py_err()?))
+    }
+
     /// The tree, masses and sphere counts as text.
     fn info(&self) -> String {
         summary(&self.model)

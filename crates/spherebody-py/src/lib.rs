@@ -6,6 +6,7 @@ mod capture;
 mod body;
 mod collide;
 mod convert;
+mod decompose;
 mod errors;
 mod motion;
 mod pose;
@@ -28,6 +29,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<capture::PyCapture>()?;
     m.add_class::<capture::PyAnimation>()?;
     m.add_class::<raster::PyCamera>()?;
+    m.add_class::<decompose::PySolid>()?;
     m.add_function(wrap_pyfunction!(render::render, m)?)?;
     m.add_function(wrap_pyfunction!(render::render_svg, m)?)?;
     m.add_function(wrap_pyfunction!(render::render_frames, m)?)?;

@@ -250,9 +250,22 @@ fn hand_directions(right: bool) -> DirectionsSpec {
     }
 }
 
-/// Builds the default body.
+/// The reference adults as committed (`data/default-{sex}.json`): exactly what
+/// [`build_default_body`] makes of the data (a test checks it), without the fitting time.
+const COMMITTED: [(Sex, &str); 2] = [(Sex::Male, include_str!("../../data/default-male.json")), (Sex::Female, include_str!("../../data/default-female.json"))];
+
+/// The default body: the committed model for a reference adult, else a fresh build.
 pub fn default_body(opts: BodyOptions) -> Result<BodyModel> {
-    let a = anthropometry()?;
+    if opts.stature_m.is_none() && opts.mass_kg.is_none() {
+        if let Some((_, text)) = COMMITTED.iter().find(|(s, _)| *s == opts.sex) {
+            return crate::io::model_json::model_from_json(text, &format!("default-{}.json", opts.sex.name()));
+        }
+    }
+    build_default_body(opts)
+}
+
+/// The scaled sizes of the body `opts` asks for, with its stature and mass.
+fn sizes_for(a: &Anthropometry, opts: BodyOptions) -> Result<(Sizes<'_>, f64, f64)> {
     let sex = a.sexes.get(opts.sex.name()).ok_or_else(|| Error::value(format!("no data for sex '{}'", opts.sex.name())))?;
     let stature = opts.stature_m.unwrap_or(sex.stature_m);
     let mass = opts.mass_kg.unwrap_or(sex.mass_kg * (stature / sex.stature_m).powi(3));
@@ -271,6 +284,24 @@ pub fn default_body(opts: BodyOptions) -> Result<BodyModel> {
         survey_length_scale: stature / sh,
         with_stature: &a.scaling.with_stature,
     };
+    Ok((sizes, stature, mass))
+}
+
+/// Each left or midline segment's sections (stage frame, at rest): the input of the
+/// decomposition, for fitting them elsewhere (benchmarks) or drawing them.
+pub fn segment_shapes(opts: BodyOptions) -> Result<Vec<(String, SegmentShape)>> {
+    let a = anthropometry()?;
+    let (sizes, _, _) = sizes_for(&a, opts)?;
+    let lm = landmarks(&a, &sizes)?;
+    a.segments.iter().map(|r| Ok((segment_name(&r.name, r.side, false), shape_of(r, &lm, &sizes)?))).collect()
+}
+
+/// Builds the default body from the anthropometric data: sections, then spheres by the
+/// sphere decomposition at each level's tolerance.
+pub fn build_default_body(opts: BodyOptions) -> Result<BodyModel> {
+    let a = anthropometry()?;
+    let (sizes, stature, mass) = sizes_for(&a, opts)?;
+    let sex = sizes.sex;
     let lm = landmarks(&a, &sizes)?;
 
     let mut inst: Vec<Instance> = Vec::new();

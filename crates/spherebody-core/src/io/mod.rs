@@ -3,6 +3,7 @@
 //! renamed into place, so a failed write never leaves a half file.
 
 pub mod environment;
+pub mod export;
 pub mod files;
 pub mod model_json;
 pub mod mesh_files;
