@@ -8,7 +8,7 @@ use crate::pose::PyPose;
 use crate::state::PyState;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use spherebody_core::anthro::{default_body, BodyOptions, Sex};
+use spherebody_core::anthro::{build_default_body, default_body, BodyOptions, Sex};
 use spherebody_core::batch::{forward_batch, BatchPlan};
 use spherebody_core::io::model_json;
 use spherebody_core::tree::window_mask;
@@ -35,12 +35,15 @@ fn v3(v: glam::DVec3) -> (f64, f64, f64) {
 #[pymethods]
 impl PyBody {
     /// The default adult: de Leva segments, survey cross-sections, 20 segments (stage
-    /// included) and 19 joints, levels "full" (≈310 spheres) and "coarse" (≈60).
+    /// included) and 19 joints, levels "full" (≈310 spheres) and "coarse" (≈60), spheres
+    /// from the sphere decomposition of the sections. The reference adults come from the
+    /// committed models unless `rebuild` (the same result, fitted afresh).
     #[staticmethod]
-    #[pyo3(signature = (*, sex = "male", stature_m = None, mass_kg = None))]
-    fn default(sex: &str, stature_m: Option<f64>, mass_kg: Option<f64>) -> PyResult<Self> {
+    #[pyo3(signature = (*, sex = "male", stature_m = None, mass_kg = None, rebuild = false))]
+    fn default(py: Python<'_>, sex: &str, stature_m: Option<f64>, mass_kg: Option<f64>, rebuild: bool) -> PyResult<Self> {
         let sex = Sex::parse(sex).py_err()?;
-        let model = default_body(BodyOptions { sex, stature_m, mass_kg }).py_err()?;
+        let opts = BodyOptions { sex, stature_m, mass_kg };
+        let model = py.detach(|| if rebuild { build_default_body(opts) } else { default_body(opts) }).py_err()?;
         Ok(PyBody { model: Arc::new(model) })
     }
 

@@ -103,7 +103,32 @@ impl Distance {
 
     /// Signed distance from `p` (negative inside) and the closest surface point.
     pub fn signed(&self, p: DVec3) -> (f64, DVec3) {
-        let mut best = (f64::INFINITY, 0usize, DVec3::ZERO, Feature::Face);
+        self.signed_within(p, f64::INFINITY)
+    }
+
+    /// The same, given an upper bound on the distance (from a nearby point's: |d(p)| ≤
+    /// |d(q)| + |p − q|), which prunes the tree from the start; deep points, whose
+    /// distance many triangles nearly share, get much cheaper.
+    pub fn signed_within(&self, p: DVec3, bound: f64) -> (f64, DVec3) {
+        let start = if bound.is_finite() { (bound * (1.0 + 1e-9) + 1e-12).powi(2) } else { f64::INFINITY };
+        let found = self.search(p, start);
+        if found.1 == usize::MAX {
+            return self.signed(p);
+        }
+        let (d2, t, q, f) = found;
+        let normal = match f {
+            Feature::Face => self.face_normal[t],
+            Feature::Edge(k) => self.edge_normal[t][k],
+            Feature::Vertex(k) => self.vertex_normal[t][k],
+        };
+        let d = d2.sqrt();
+        (if (p - q).dot(normal) < 0.0 { -d } else { d }, q)
+    }
+
+    /// Closest triangle point within √start2 of `p`: (distance², triangle or usize::MAX,
+    /// point, feature).
+    fn search(&self, p: DVec3, start2: f64) -> (f64, usize, DVec3, Feature) {
+        let mut best = (start2, usize::MAX, DVec3::ZERO, Feature::Face);
         let mut stack = [0u32; 64];
         let mut top = 1;
         while top > 0 {
@@ -131,14 +156,7 @@ impl Distance {
                 }
             }
         }
-        let (d2, t, q, f) = best;
-        let normal = match f {
-            Feature::Face => self.face_normal[t],
-            Feature::Edge(k) => self.edge_normal[t][k],
-            Feature::Vertex(k) => self.vertex_normal[t][k],
-        };
-        let d = d2.sqrt();
-        (if (p - q).dot(normal) < 0.0 { -d } else { d }, q)
+        best
     }
 }
 
@@ -210,6 +228,9 @@ mod tests {
                 for k in 0..17 {
                     let p = DVec3::new(i as f64, j as f64, k as f64) * 0.125 - DVec3::splat(0.5);
                     worst = worst.max((d.signed(p).0 - exact(p)).abs());
+                    // A valid bound changes nothing; a too-small one falls back.
+                    worst = worst.max((d.signed_within(p, exact(p).abs() + 0.01).0 - exact(p)).abs());
+                    worst = worst.max((d.signed_within(p, 0.0).0 - exact(p)).abs());
                 }
             }
         }

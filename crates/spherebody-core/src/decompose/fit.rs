@@ -3,16 +3,16 @@
 //!
 //! The goal is a union U of spheres whose Hausdorff distance to the solid S is at most ε:
 //! nothing of U lies more than ε outside S (protrusion), and no point of S lies more than ε
-//! from U (gap). The budget is split evenly. Surface samples (spread by area, spacing s;
-//! every surface point is within 0.75 s of one) must lie within g = ε − 0.75 s of a sphere,
-//! and interior lattice points inside one, so the gap is at most ε. A sphere centred at an
-//! inside point c at depth d(c) gets radius d(c) + g: the ball of radius d(c) lies in S, so
-//! the sphere lies within g < ε of it, exactly, by construction. Growing by g rather than ε
-//! keeps the union as close outside the surface as inside it: the band a sphere covers is
-//! the same for a given g + growth, and the body does not look bloated.
+//! from U (gap). Surface samples (spread by area, spacing s; every surface point is within
+//! 0.75 s of one) must lie within g = ε − 0.75 s of a sphere, and interior lattice points
+//! deeper than g inside one, so the gap is at most ε. A sphere centred at an inside point c
+//! at depth d(c) gets radius d(c) + g/2: the ball of radius d(c) lies in S, so the sphere
+//! lies within g/2 of S, exactly, by construction. Growing by half the gap keeps the union
+//! closer inside the surface than outside: a protrusion reports contacts that are not there,
+//! which costs a user more than a gap of the same size.
 //!
 //! Candidates are medial balls: for a surface sample q with outward normal n, the largest
-//! ball tangent at q (centre q − t·n, found by bisection on the exact signed distance),
+//! ball tangent at q (centre q − t·n, by shrinking a ball against exact closest points),
 //! which are the balls that cover most for their protrusion. The greedy sweep takes the
 //! uncovered sample lowest along the solid's longest axis (the "front"), considers the
 //! medial balls of it and of uncovered samples around it, and keeps the one that covers the
@@ -27,6 +27,7 @@ use crate::decompose::mesh::TriMesh;
 use crate::decompose::samples::{interior_samples, surface_samples, PointGrid, COVER};
 use crate::error::{Error, Result};
 use glam::DVec3;
+use std::sync::OnceLock;
 
 /// A half-space the spheres must stay in: points p with `normal · p ≥ offset` (a floor).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -104,15 +105,18 @@ struct Problem<'a> {
     inner_depth: Vec<f64>,
     inner_grid: PointGrid,
     inner_order: Vec<u32>,
+    /// Upper bound of the solid's depth: the deepest lattice point's plus the lattice's
+    /// half diagonal.
+    max_depth: f64,
     /// (t, exact depth at q − t·n) of each sample's medial ball, when computed.
-    medial: Vec<Option<(f64, f64)>>,
+    medial: Vec<OnceLock<(f64, f64)>>,
 }
 
 /// Surface samples per sphere aimed at when only a count is given.
-const SAMPLES_PER_SPHERE: f64 = 160.0;
+const SAMPLES_PER_SPHERE: f64 = 80.0;
 const MAX_SAMPLES: f64 = 250_000.0;
 const MIN_SAMPLES: f64 = 2_000.0;
-const CANDIDATES: usize = 12;
+const CANDIDATES: usize = 8;
 
 impl<'a> Problem<'a> {
     fn new(solid: &'a Solid, spacing: f64) -> Problem<'a> {
@@ -128,22 +132,24 @@ impl<'a> Problem<'a> {
             o
         };
         let order = by_axis(&points);
-        let h = (2.0 * spacing).min((solid.volume / 2_000.0).cbrt()).max((solid.volume / 30_000.0).cbrt());
+        let h = (2.0 * spacing).min((solid.volume / 2_000.0).cbrt()).max((solid.volume / 8_000.0).cbrt());
         let (inner, inner_depth) = interior_samples(&solid.dist, solid.lo, solid.hi, h);
         let inner_grid = PointGrid::new(&inner, 2.0 * h);
         let inner_order = by_axis(&inner);
-        let medial = vec![None; points.len()];
-        Problem { solid, spacing, points, normals, grid, order, inner, inner_depth, inner_grid, inner_order, medial }
+        let medial = (0..points.len()).map(|_| OnceLock::new()).collect();
+        let max_depth = inner_depth.iter().copied().fold(0.0, f64::max) + h * 0.87;
+        Problem { solid, spacing, points, normals, grid, order, inner, inner_depth, inner_grid, inner_order, max_depth, medial }
     }
 
     /// The largest ball tangent at sample `i` (inward), up to radius `cap`: the shrinking
     /// ball (Ma, Bae, Choi and Park 2012) with exact closest points. The ball tangent at q
     /// through the surface point p nearest its centre is an upper bound, so the radius falls
     /// monotonically to the medial ball, in a few steps.
-    fn medial(&mut self, i: usize, cap: f64) -> (f64, f64) {
-        if let Some(m) = self.medial[i] {
-            return m;
-        }
+    fn medial(&self, i: usize, cap: f64) -> (f64, f64) {
+        *self.medial[i].get_or_init(|| self.shrink(i, cap))
+    }
+
+    fn shrink(&self, i: usize, cap: f64) -> (f64, f64) {
         let (q, n) = (self.points[i], self.normals[i]);
         // A ball counts as empty when the surface comes within half a sample spacing of it:
         // near the medial axis the depth falls off only with the square of the distance
@@ -153,9 +159,13 @@ impl<'a> Problem<'a> {
         let slack = 0.5 * self.spacing;
         let mut t = cap;
         let mut out = (0.0, 0.0);
+        let mut last: Option<DVec3> = None;
         for _ in 0..32 {
             let c = q - n * t;
-            let (sd, p) = self.solid.dist.signed(c);
+            // The last closest point bounds the distance from the new centre.
+            let bound = last.map(|p| p.distance(c)).unwrap_or(f64::INFINITY);
+            let (sd, p) = self.solid.dist.signed_within(c, bound);
+            last = Some(p);
             let d = -sd;
             if d >= t - slack {
                 out = (t, d);
@@ -169,7 +179,6 @@ impl<'a> Problem<'a> {
                 break;
             }
         }
-        self.medial[i] = Some(out);
         out
     }
 }
@@ -203,7 +212,7 @@ fn radius_at(c: DVec3, depth: f64, grow: f64, opts: &FitOptions) -> Option<f64> 
 }
 
 struct Cover<'p, 'a> {
-    p: &'p mut Problem<'a>,
+    p: &'p Problem<'a>,
     /// How far spheres reach beyond their depth (the protrusion bound).
     grow: f64,
     /// How far from a sphere a surface sample may lie.
@@ -216,15 +225,15 @@ struct Cover<'p, 'a> {
 
 impl<'p, 'a> Cover<'p, 'a> {
     /// Starts a cover at tolerance `eps` with a sphere on each seed.
-    fn new(p: &'p mut Problem<'a>, eps: f64, opts: &FitOptions) -> Cover<'p, 'a> {
+    fn new(p: &'p Problem<'a>, eps: f64, opts: &FitOptions) -> Cover<'p, 'a> {
         let gap = (eps - COVER * p.spacing).max(0.25 * eps);
         // Interior points within the gap of the surface may lie outside the union, as the
         // surface itself may: only deeper ones must be inside a sphere.
         let inner_done = p.inner_depth.iter().map(|&d| d <= gap).collect();
-        let mut c = Cover { done: vec![false; p.points.len()], inner_done, p, grow: gap, gap, spheres: Spheres::default(), seeds: 0 };
+        let mut c = Cover { done: vec![false; p.points.len()], inner_done, p, grow: 0.5 * gap, gap, spheres: Spheres::default(), seeds: 0 };
         for s in &opts.seeds {
             let d = c.p.solid.depth(*s);
-            if let Some(r) = radius_at(*s, d, gap, opts) {
+            if let Some(r) = radius_at(*s, d, c.grow, opts) {
                 c.place(*s, r);
                 c.seeds += 1;
             }
@@ -260,7 +269,8 @@ impl<'p, 'a> Cover<'p, 'a> {
 
     /// The medial candidate of surface sample `i`.
     fn candidate(&mut self, i: usize, opts: &FitOptions) -> Option<(DVec3, f64)> {
-        let cap = (0.5 * (self.p.solid.hi - self.p.solid.lo).length()).min(opts.max_radius_m);
+        // No inscribed ball is deeper than the deepest lattice point plus a lattice step.
+        let cap = (0.5 * (self.p.solid.hi - self.p.solid.lo).length()).min(self.p.max_depth).min(opts.max_radius_m);
         let (mut t, mut d) = self.p.medial(i, cap);
         if t <= 0.0 {
             t = 0.25 * self.p.spacing;
@@ -284,7 +294,7 @@ impl<'p, 'a> Cover<'p, 'a> {
             }
             let q = self.p.points[a];
             let mut pool = vec![a];
-            let rho = self.p.medial[a].map(|m| m.0).unwrap_or(0.0).max(2.0 * self.p.spacing);
+            let rho = self.p.medial[a].get().map(|m| m.0).unwrap_or(0.0).max(2.0 * self.p.spacing);
             let mut near = Vec::new();
             let (points, done) = (&self.p.points, &self.done);
             self.p.grid.near(q, rho, |i| {
@@ -431,7 +441,7 @@ fn check(opts: &FitOptions, solid: &Solid) -> Result<()> {
     Ok(())
 }
 
-fn cover(p: &mut Problem, eps: f64, opts: &FitOptions, limit: usize) -> Option<Spheres> {
+fn cover(p: &Problem, eps: f64, opts: &FitOptions, limit: usize) -> Option<Spheres> {
     let mut c = Cover::new(p, eps, opts);
     if !c.run(opts, limit) {
         return None;
@@ -447,8 +457,8 @@ pub fn fit(solid: &Solid, opts: &FitOptions) -> Result<Spheres> {
     if !(eps > 0.0 && eps.is_finite()) {
         return Err(Error::value(format!("tolerance {eps} m: expected a positive number")));
     }
-    let mut p = Problem::new(solid, 0.5 * eps);
-    Ok(cover(&mut p, eps, opts, usize::MAX).expect("no limit"))
+    let p = Problem::new(solid, 0.5 * eps);
+    Ok(cover(&p, eps, opts, usize::MAX).expect("no limit"))
 }
 
 /// Fits exactly `n` spheres (seeds included) at the smallest tolerance that allows them;
@@ -458,38 +468,45 @@ pub fn fit_count(solid: &Solid, opts: &FitOptions, n: usize) -> Result<(Spheres,
     if n == 0 || n < opts.seeds.len() {
         return Err(Error::value(format!("sphere count {n}: expected at least 1 and at least the {} seeds", opts.seeds.len())));
     }
-    let mut p = Problem::new(solid, (solid.area / (SAMPLES_PER_SPHERE * n as f64)).sqrt());
+    let p = Problem::new(solid, (solid.area / (SAMPLES_PER_SPHERE * n as f64)).sqrt());
     let size = (solid.hi - solid.lo).length();
-    // Below about twice the sample spacing the samples cannot tell tolerances apart: a
-    // solid that needs at most n spheres there gets that fit (fewer spheres than asked).
-    let floor = 2.0 * p.spacing;
-    if let Some(s) = cover(&mut p, floor, opts, n) {
-        return Ok((s, floor));
-    }
-    // Bisection on log ε for the smallest tolerance needing at most n spheres.
+    // Below the sample spacing the samples cannot tell tolerances apart: the search stops
+    // there, so a solid that needs fewer than n spheres at that resolution gets that fit.
+    let floor = p.spacing;
+    // Search on log ε for the smallest tolerance needing at most n spheres, until the count
+    // is within 10 % of n or the bracket within 4 %; runs needing 30 % more than n stop early.
     let (mut lo, mut hi) = (floor.ln(), size.ln());
     let mut best_hi: Option<(Spheres, f64)> = None;
-    let mut best_lo: Option<(f64, usize)> = Some((floor, usize::MAX));
-    for _ in 0..12 {
-        let mid = 0.5 * (lo + hi);
-        match cover(&mut p, mid.exp(), opts, 2 * n) {
-            Some(s) if s.len() <= n => {
-                hi = mid;
-                best_hi = Some((s, mid.exp()));
-            }
-            other => {
-                lo = mid;
-                best_lo = Some((mid.exp(), other.map(|s| s.len()).unwrap_or(usize::MAX)));
+    let mut best_lo: Option<(f64, usize)> = None;
+    let limit = n + (n * 3).div_ceil(10);
+    // Two probes a round, one per core: the bracket shrinks threefold per round.
+    for _ in 0..9 {
+        let (m1, m2) = (lo + (hi - lo) / 3.0, lo + 2.0 * (hi - lo) / 3.0);
+        let (r1, r2) = rayon::join(|| cover(&p, m1.exp(), opts, limit), || cover(&p, m2.exp(), opts, limit));
+        let fits = |r: &Option<Spheres>| r.as_ref().is_some_and(|s| s.len() <= n);
+        let count = |r: &Option<Spheres>| r.as_ref().map(|s| s.len()).unwrap_or(usize::MAX);
+        if fits(&r1) {
+            hi = m1;
+            best_hi = r1.map(|s| (s, m1.exp()));
+        } else {
+            lo = m1;
+            best_lo = Some((m1.exp(), count(&r1)));
+            if fits(&r2) {
+                hi = m2;
+                best_hi = r2.map(|s| (s, m2.exp()));
+            } else {
+                lo = m2;
+                best_lo = Some((m2.exp(), count(&r2)));
             }
         }
-        if best_hi.as_ref().is_some_and(|b| b.0.len() * 50 >= n * 49) {
+        if best_hi.as_ref().is_some_and(|b| b.0.len() * 10 >= n * 9) || hi - lo < 1.04f64.ln() {
             break;
         }
     }
     // A tolerance that needs a few more than n, pruned to n, beats one that needs fewer.
     if let (Some((eps, count)), Some(b)) = (best_lo, &best_hi) {
-        if b.0.len() < n && count <= 2 * n {
-            let mut c = Cover::new(&mut p, eps, opts);
+        if b.0.len() < n && count <= limit {
+            let mut c = Cover::new(&p, eps, opts);
             if c.run(opts, usize::MAX) {
                 c.prune(n);
                 if c.spheres.len() == n {

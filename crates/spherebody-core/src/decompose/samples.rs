@@ -1,8 +1,8 @@
 //! Deterministic samples of a solid and a uniform grid for ball queries over points.
 //!
-//! Surface samples lie on rows parallel to each triangle's longest edge, rows and points
-//! `spacing` apart, and on edges longer than the spacing, so every surface point is within
-//! [`COVER`] × spacing of a sample, long
+//! Surface samples are the vertices and points on rows parallel to each triangle's longest
+//! edge, rows and points `spacing` apart (and on the short edges of thin triangles), so
+//! every surface point is within [`COVER`] × spacing of a sample, long
 //! thin triangles get no more samples than their length needs, and no random numbers are
 //! involved. Interior samples are a cubic lattice clipped by the exact signed distance.
 
@@ -18,8 +18,16 @@ pub const COVER: f64 = 0.75;
 /// Points on the surface, rows and points `spacing` apart, with the outward normal of
 /// their triangle.
 pub fn surface_samples(mesh: &TriMesh, spacing: f64) -> (Vec<DVec3>, Vec<DVec3>) {
-    let mut points = Vec::new();
-    let mut normals = Vec::new();
+    // Every vertex once, with its area-weighted normal.
+    let mut points = mesh.vertices.clone();
+    let mut normals = vec![DVec3::ZERO; points.len()];
+    for t in &mesh.triangles {
+        let [a, b, c] = t.map(|i| mesh.vertices[i as usize]);
+        let n = (b - a).cross(c - a);
+        t.iter().for_each(|&i| normals[i as usize] += n);
+    }
+    normals.iter_mut().for_each(|n| *n = n.normalize_or_zero());
+    let sin_thin = 20f64.to_radians().sin();
     for t in 0..mesh.triangles.len() {
         let [p, q, r] = mesh.corners(t);
         let (pq, qr, rp) = (p.distance(q), q.distance(r), r.distance(p));
@@ -27,16 +35,11 @@ pub fn surface_samples(mesh: &TriMesh, spacing: f64) -> (Vec<DVec3>, Vec<DVec3>)
         let (a, b, c) = if pq >= qr && pq >= rp { (p, q, r) } else if qr >= rp { (q, r, p) } else { (r, p, q) };
         let n = (q - p).cross(r - p).normalize_or_zero();
         let height = (c - a).reject_from((b - a).normalize_or_zero()).length();
-        // Edges longer than the spacing are sampled too (once, from the triangle where they
-        // run from the lower vertex index): near a sharp corner of a thin triangle the rows
-        // start far from the vertex, but the edges pass through it.
-        let tri = mesh.triangles[t];
-        for k in 0..3 {
-            let (i0, i1) = (tri[k], tri[(k + 1) % 3]);
-            let (e0, e1) = (mesh.vertices[i0 as usize], mesh.vertices[i1 as usize]);
-            let len = e0.distance(e1);
-            if i0 < i1 && len > spacing {
-                let count = ((len / spacing).ceil() as usize).min(1 << 20);
+        // Near a sharp corner of a thin triangle the rows start far from the vertex: such
+        // triangles get their two shorter edges (through the sharp corners) sampled too.
+        if height < sin_thin * a.distance(c).max(b.distance(c)) {
+            for (e0, e1) in [(a, c), (b, c)] {
+                let count = ((e0.distance(e1) / spacing).ceil() as usize).clamp(1, 1 << 20);
                 for i in 0..count {
                     points.push(e0.lerp(e1, (i as f64 + 0.5) / count as f64));
                     normals.push(n);
@@ -68,9 +71,11 @@ pub fn interior_samples(dist: &Distance, lo: DVec3, hi: DVec3, h: f64) -> (Vec<D
             let (k, j) = (row / ny, row % ny);
             let mut pts = Vec::new();
             let mut depth = Vec::new();
+            let mut bound = f64::INFINITY;
             for i in 0..nx {
                 let p = lo + DVec3::new(i as f64 + 0.5, j as f64 + 0.5, k as f64 + 0.5) * h;
-                let (d, _) = dist.signed(p);
+                let (d, _) = dist.signed_within(p, bound);
+                bound = d.abs() + h;
                 if d < 0.0 {
                     pts.push(p);
                     depth.push(-d);
@@ -159,8 +164,8 @@ mod tests {
     fn surface_samples_spread_by_area_and_grid_queries_find_exactly_the_ball() {
         let cube = unit_cube();
         let (p, n) = surface_samples(&cube, 0.1);
-        // Each face: 2 right triangles; rows 0.1 apart across the hypotenuse's height, and
-        // the edges.
+        // The 8 vertices, and on each face 2 right triangles with rows 0.1 apart across the
+        // hypotenuse's height.
         assert!(p.len() >= 6 * 100 && p.len() <= 6 * 200, "{}", p.len());
         // Every surface point is within COVER × spacing of a sample.
         for i in 0..=20 {
@@ -170,7 +175,7 @@ mod tests {
                 assert!(near <= COVER * 0.1, "{x:?} is {near} from the nearest sample");
             }
         }
-        assert!(p.iter().zip(&n).all(|(p, n)| (p.dot(*n) - n.max_element().max(0.0)).abs() < 1e-12));
+        assert!(p[8..].iter().zip(&n[8..]).all(|(p, n)| (p.dot(*n) - n.max_element().max(0.0)).abs() < 1e-12));
         let g = PointGrid::new(&p, 0.07);
         let (c, r) = (DVec3::new(0.3, 0.9, 0.5), 0.25);
         let mut found = Vec::new();
