@@ -43,6 +43,7 @@ from ._core import (
     render_svg,
     write_png,
 )
+from .decompose import SphereFit, fit_spheres, load_solid
 from .scenes import SAMPLE_COCKPIT, arms_crossed_pose, seated_pose
 
 __all__ = [
@@ -74,6 +75,9 @@ __all__ = [
     "Pose",
     "PoseError",
     "Solid",
+    "SphereFit",
+    "fit_spheres",
+    "load_solid",
     "State",
     "UnknownNameError",
     "__version__",

@@ -8,6 +8,10 @@
                       [--highlight SEG=R,G,B] [--size WxH] -o OUT.png|svg|npy
     spherebody capture FILE.bvh | FILE.amc --asf FILE.asf   import a capture and summarise it
     spherebody animate MOTION [--asf F] [--mode M] [--slow K] -o OUT.mp4|DIR   video + contacts
+    spherebody fit MESH_OR_SECTIONS [--tolerance M | --spheres N] [--min-radius M]
+                   [--max-radius M] -o SPHERES.json          sphere decomposition + metrics
+    spherebody export-mjcf [MODEL] [--level L] -o BODY.xml   MuJoCo model of a body
+    spherebody export-urdf [MODEL] [--level L] -o BODY.urdf  URDF of a body
     spherebody demo [-o DIR]                pose the default body, write its world spheres
 
 Bad input prints one line, ``spherebody: error: ...``, and exits with status 2.
@@ -308,6 +312,30 @@ def cmd_animate(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_fit(args: argparse.Namespace) -> int:
+    from .decompose import fit_spheres
+
+    if (args.tolerance is None) == (args.spheres is None):
+        raise UsageError("give exactly one of --tolerance M or --spheres N")
+    _refuse_overwrite_of_input(args.output, [args.input])
+    fit = fit_spheres(args.input, tolerance=args.tolerance, spheres=args.spheres, min_radius=args.min_radius, max_radius=args.max_radius)
+    fit.save(args.output)
+    print(fit.summary())
+    print(f"wrote {args.output}")
+    for miss in fit.misses():
+        print(f"spherebody: warning: the fit misses its tolerance: {miss}", file=sys.stderr)
+    return 0
+
+
+def cmd_export(args: argparse.Namespace) -> int:
+    body = _body(args)
+    _refuse_overwrite_of_input(args.output, [args.model] if args.model else [])
+    text = body.to_mjcf(args.level) if args.format == "mjcf" else body.to_urdf(args.level)
+    write_atomic(args.output, text)
+    print(f"wrote {args.output}: {args.format.upper()} of {body.name}, level '{args.level}'")
+    return 0
+
+
 def cmd_demo(args: argparse.Namespace) -> int:
     from .demo import run
 
@@ -404,6 +432,23 @@ def parser() -> argparse.ArgumentParser:
     ani.add_argument("--no-contacts", action="store_true", help="no contact highlighting or listing")
     ani.add_argument("-o", "--output", required=True, help="OUT.mp4, or a folder for a PNG sequence")
     ani.set_defaults(func=cmd_animate)
+
+    fit = sub.add_parser("fit", help="fit spheres to a mesh (OBJ, STL, PLY) or cross-sections (JSON) and print the metrics")
+    fit.add_argument("input", metavar="MESH_OR_SECTIONS", help=".obj, .stl, .ply mesh or spherebody.sections .json")
+    fit.add_argument("--tolerance", type=float, metavar="M", help="surface tolerance in metres (protrusion and gap)")
+    fit.add_argument("--spheres", type=int, metavar="N", help="instead of a tolerance: this many spheres")
+    fit.add_argument("--min-radius", type=float, default=0.0, metavar="M", help="smallest sphere radius (metres)")
+    fit.add_argument("--max-radius", type=float, metavar="M", help="largest sphere radius (metres)")
+    fit.add_argument("-o", "--output", required=True, help="spheres JSON file to write")
+    fit.set_defaults(func=cmd_fit)
+
+    for fmt, ext in (("mjcf", "xml"), ("urdf", "urdf")):
+        exp = sub.add_parser(f"export-{fmt}", help=f"write a body as {fmt.upper()} (sphere geoms, joints with the model's stops)")
+        exp.add_argument("model", nargs="?", help="model JSON file (default: the default body)")
+        _add_body_options(exp)
+        exp.add_argument("--level", default="full", help="level of detail: full or coarse")
+        exp.add_argument("-o", "--output", required=True, help=f"BODY.{ext} to write")
+        exp.set_defaults(func=cmd_export, format=fmt)
 
     demo = sub.add_parser("demo", help="pose the default body and write its world spheres and a summary")
     demo.add_argument("-o", "--output", default="out/demo", help="output folder (default out/demo)")

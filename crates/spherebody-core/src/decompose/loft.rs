@@ -38,6 +38,9 @@ pub fn loft_outlines(outlines: &[Vec<DVec3>], closed: bool, origin: &str) -> Res
         }
         cleaned.push(o);
     }
+    if cleaned.iter().all(|o| o.len() == 1) {
+        return Err(Error::value(format!("{origin}: outlines: need at least one closed outline of 3 or more points")));
+    }
     let m = cleaned.iter().map(|o| o.len()).max().unwrap_or(0).max(MIN_RING);
     let mut rings: Vec<Vec<DVec3>> = Vec::with_capacity(cleaned.len());
     for o in &cleaned {

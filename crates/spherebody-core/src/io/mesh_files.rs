@@ -9,7 +9,8 @@ use crate::io::obj::parse_obj;
 use glam::DVec3;
 use std::path::Path;
 
-/// Reads a mesh by its extension (`.obj`, `.stl`, `.ply`, any case).
+/// Reads a mesh by its extension (`.obj`, `.stl`, `.ply`, any case), or lofts the outlines
+/// of a sections file (`.json`, [`crate::io::sections_json`]).
 pub fn load_mesh(path: &Path) -> Result<TriMesh> {
     let origin = path.display().to_string();
     let bytes = std::fs::read(path).map_err(|e| Error::Io { path: origin.clone(), message: format!("cannot read: {e}") })?;
@@ -18,7 +19,8 @@ pub fn load_mesh(path: &Path) -> Result<TriMesh> {
         "obj" => mesh_from_obj(&String::from_utf8_lossy(&bytes), &origin),
         "stl" => mesh_from_stl(&bytes, &origin),
         "ply" => mesh_from_ply(&bytes, &origin),
-        other => Err(Error::Parse { location: origin, message: format!("unknown mesh extension '.{other}'; expected .obj, .stl or .ply") }),
+        "json" => crate::io::sections_json::sections_from_json(&String::from_utf8_lossy(&bytes), &origin),
+        other => Err(Error::Parse { location: origin, message: format!("unknown mesh extension '.{other}'; expected .obj, .stl, .ply or a sections .json") }),
     }
 }
 

@@ -10,6 +10,7 @@ pub mod mesh_files;
 pub mod motion_json;
 pub mod obj;
 pub mod png_out;
+pub mod sections_json;
 pub mod pose_json;
 
 pub use files::{read_text, write_atomic};
