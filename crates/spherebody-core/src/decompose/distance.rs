@@ -24,7 +24,7 @@ pub struct Distance {
     nodes: Vec<Node>,
 }
 
-const LEAF: usize = 4;
+const LEAF: usize = 8;
 
 impl Distance {
     pub fn new(mesh: &TriMesh) -> Distance {
@@ -139,6 +139,11 @@ impl Distance {
             }
             if node.count > 0 {
                 for t in node.first as usize..(node.first + node.count) as usize {
+                    // The plane's distance bounds the triangle's from below.
+                    let h = self.face_normal[t].dot(p - self.corners[t][0]);
+                    if h * h >= best.0 {
+                        continue;
+                    }
                     let (q, f) = closest_on_triangle(p, &self.corners[t]);
                     let d2 = (p - q).length_squared();
                     if d2 < best.0 {

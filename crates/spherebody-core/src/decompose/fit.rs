@@ -116,7 +116,7 @@ struct Problem<'a> {
 const SAMPLES_PER_SPHERE: f64 = 80.0;
 const MAX_SAMPLES: f64 = 250_000.0;
 const MIN_SAMPLES: f64 = 2_000.0;
-const CANDIDATES: usize = 8;
+const CANDIDATES: usize = 5;
 
 impl<'a> Problem<'a> {
     fn new(solid: &'a Solid, spacing: f64) -> Problem<'a> {
@@ -230,7 +230,7 @@ impl<'p, 'a> Cover<'p, 'a> {
         // Interior points within the gap of the surface may lie outside the union, as the
         // surface itself may: only deeper ones must be inside a sphere.
         let inner_done = p.inner_depth.iter().map(|&d| d <= gap).collect();
-        let mut c = Cover { done: vec![false; p.points.len()], inner_done, p, grow: 0.5 * gap, gap, spheres: Spheres::default(), seeds: 0 };
+        let mut c = Cover { done: vec![false; p.points.len()], inner_done, p, grow: 0.9 * gap, gap, spheres: Spheres::default(), seeds: 0 };
         for s in &opts.seeds {
             let d = c.p.solid.depth(*s);
             if let Some(r) = radius_at(*s, d, c.grow, opts) {
