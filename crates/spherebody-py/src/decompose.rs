@@ -33,17 +33,22 @@ fn dvec3s(data: &[f64]) -> Vec<glam::DVec3> {
 fn metrics_dict<'py>(py: Python<'py>, m: &Metrics) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("spheres", m.spheres)?;
-    d.set_item("protrusion_max_m", m.protrusion_max_m)?;
-    d.set_item("gap_max_m", m.gap_max_m)?;
-    d.set_item("surface_gap_p95_m", m.surface_gap_p95_m)?;
-    d.set_item("surface_gap_mean_m", m.surface_gap_mean_m)?;
-    d.set_item("coverage", m.coverage)?;
-    d.set_item("volume_ratio", m.volume_ratio)?;
-    d.set_item("solid_volume_m3", m.solid_volume_m3)?;
-    d.set_item("union_volume_m3", m.union_volume_m3)?;
-    d.set_item("radius_min_m", m.radius_min_m)?;
-    d.set_item("radius_max_m", m.radius_max_m)?;
-    d.set_item("resolution_m", m.resolution_m)?;
+    let values = [
+        ("protrusion_max_m", m.protrusion_max_m),
+        ("gap_max_m", m.gap_max_m),
+        ("surface_gap_p95_m", m.surface_gap_p95_m),
+        ("surface_gap_mean_m", m.surface_gap_mean_m),
+        ("coverage", m.coverage),
+        ("volume_ratio", m.volume_ratio),
+        ("solid_volume_m3", m.solid_volume_m3),
+        ("union_volume_m3", m.union_volume_m3),
+        ("radius_min_m", m.radius_min_m),
+        ("radius_max_m", m.radius_max_m),
+        ("resolution_m", m.resolution_m),
+    ];
+    for (k, v) in values {
+        d.set_item(k, v)?;
+    }
     Ok(d)
 }
 

@@ -293,34 +293,11 @@ impl<'p, 'a> Cover<'p, 'a> {
                 continue;
             }
             let q = self.p.points[a];
-            let mut pool = vec![a];
             let rho = self.p.medial[a].get().map(|m| m.0).unwrap_or(0.0).max(2.0 * self.p.spacing);
-            let mut near = Vec::new();
-            let (points, done) = (&self.p.points, &self.done);
-            self.p.grid.near(q, rho, |i| {
-                if i != a && !done[i] && points[i].distance_squared(q) <= rho * rho {
-                    near.push(i);
-                }
-            });
-            near.sort_unstable();
-            let stride = (near.len() / CANDIDATES).max(1);
-            pool.extend(near.iter().step_by(stride).take(CANDIDATES));
-            let mut cands: Vec<(DVec3, f64)> = Vec::with_capacity(pool.len() + CANDIDATES);
-            for &i in &pool {
-                cands.extend(self.candidate(i, opts));
-            }
-            let mut best: Option<(usize, DVec3, f64)> = None;
-            for (c, r) in cands {
-                if c.distance_squared(q) > (r + self.gap).powi(2) {
-                    continue;
-                }
-                let g = self.gain(c, r);
-                if best.is_none_or(|b| g > b.0) {
-                    best = Some((g, c, r));
-                }
-            }
-            match best {
-                Some((_, c, r)) => self.place(c, r),
+            let pool = spread(&self.p.grid, &self.p.points, &self.done, a, rho);
+            let cands: Vec<(DVec3, f64)> = pool.iter().filter_map(|&i| self.candidate(i, opts)).collect();
+            match self.best_reaching(q, self.gap, cands) {
+                Some((c, r)) => self.place(c, r),
                 None => self.done[a] = true, // cannot be covered (thinner than the minimum radius allows): the metrics say so
             }
             if self.spheres.len() > limit {
@@ -334,30 +311,10 @@ impl<'p, 'a> Cover<'p, 'a> {
                 continue;
             }
             let (q, d) = (self.p.inner[a], self.p.inner_depth[a]);
-            let mut near = vec![a];
-            let (inner, done) = (&self.p.inner, &self.inner_done);
-            self.p.inner_grid.near(q, d, |i| {
-                if i != a && !done[i] && inner[i].distance_squared(q) <= d * d {
-                    near.push(i);
-                }
-            });
-            near[1..].sort_unstable();
-            let stride = (near.len() / CANDIDATES).max(1);
-            let pool: Vec<usize> = std::iter::once(a).chain(near[1..].iter().copied().step_by(stride).take(CANDIDATES)).collect();
-            let mut best: Option<(usize, DVec3, f64)> = None;
-            for &i in &pool {
-                let c = self.p.inner[i];
-                let Some(r) = radius_at(c, self.p.inner_depth[i], self.grow, opts) else { continue };
-                if c.distance_squared(q) > r * r {
-                    continue;
-                }
-                let g = self.gain(c, r);
-                if best.is_none_or(|b| g > b.0) {
-                    best = Some((g, c, r));
-                }
-            }
-            match best {
-                Some((_, c, r)) => self.place(c, r),
+            let pool = spread(&self.p.inner_grid, &self.p.inner, &self.inner_done, a, d);
+            let cands = pool.iter().filter_map(|&i| radius_at(self.p.inner[i], self.p.inner_depth[i], self.grow, opts).map(|r| (self.p.inner[i], r)));
+            match self.best_reaching(q, 0.0, cands.collect::<Vec<_>>()) {
+                Some((c, r)) => self.place(c, r),
                 None => self.inner_done[a] = true,
             }
             if self.spheres.len() > limit {
@@ -365,6 +322,22 @@ impl<'p, 'a> Cover<'p, 'a> {
             }
         }
         true
+    }
+
+    /// Of the candidates whose sphere, widened by `slack`, reaches `q`, the one covering the
+    /// most uncovered samples (the first of equals).
+    fn best_reaching(&self, q: DVec3, slack: f64, cands: Vec<(DVec3, f64)>) -> Option<(DVec3, f64)> {
+        let mut best: Option<(usize, DVec3, f64)> = None;
+        for (c, r) in cands {
+            if c.distance_squared(q) > (r + slack).powi(2) {
+                continue;
+            }
+            let g = self.gain(c, r);
+            if best.is_none_or(|b| g > b.0) {
+                best = Some((g, c, r));
+            }
+        }
+        best.map(|(_, c, r)| (c, r))
     }
 
     /// How many spheres cover each sample.
@@ -426,6 +399,21 @@ impl<'p, 'a> Cover<'p, 'a> {
             }
         }
     }
+}
+
+/// Point `a` and up to [`CANDIDATES`] of the points not yet `done` within `rho` of it,
+/// spread evenly by index.
+fn spread(grid: &PointGrid, points: &[DVec3], done: &[bool], a: usize, rho: f64) -> Vec<usize> {
+    let q = points[a];
+    let mut near = Vec::new();
+    grid.near(q, rho, |i| {
+        if i != a && !done[i] && points[i].distance_squared(q) <= rho * rho {
+            near.push(i);
+        }
+    });
+    near.sort_unstable();
+    let stride = (near.len() / CANDIDATES).max(1);
+    std::iter::once(a).chain(near.into_iter().step_by(stride).take(CANDIDATES)).collect()
 }
 
 fn check(opts: &FitOptions, solid: &Solid) -> Result<()> {
