@@ -231,6 +231,8 @@ def display_name(segment: str) -> str: ...
 
 class Camera:
     @staticmethod
+    def register(world: npt.ArrayLike, pixels: npt.ArrayLike, *, width: int, height: int) -> tuple[Camera, dict[str, Any]]: ...
+    @staticmethod
     def look_at(
         eye: Sequence[float],
         target: Sequence[float],

@@ -3,7 +3,9 @@
 A camera file gives either a look-at placement (``eye``, ``target``, optional ``up``) with a
 ``fov_deg`` or an ``ortho_height_m``, or a calibration: ``intrinsics`` (``fx, fy, cx, cy``
 or a 3×3 ``K``), ``rotation`` (3×3, camera_from_world: camera x right, y down, z forward) and
-``translation``. The image size comes from the command line.
+``translation``; or ``correspondences``: six or more ``world`` points and the ``pixels`` they
+appear at in a photograph, from which the camera is registered (DLT). The image size comes
+from the command line.
 """
 
 from __future__ import annotations
@@ -53,9 +55,18 @@ def camera_from_dict(doc: Any, width: int, height: int, origin: str = "camera") 
             r = _numbers(doc, "rotation", (3, 3), origin)
             t = _numbers(doc, "translation", (3,), origin)
             return Camera.from_matrices(k, r.tolist(), tuple(t), width=width, height=height, ortho_scale=doc.get("ortho_scale"))
+        if "correspondences" in doc:
+            cor = doc["correspondences"]
+            if not isinstance(cor, dict) or not isinstance(cor.get("world"), list):
+                raise ParseError(f"{origin}: correspondences: expected an object with world and pixels lists")
+            n = len(cor["world"])
+            world = _numbers(cor, "world", (n, 3), f"{origin}: correspondences")
+            pixels = _numbers(cor, "pixels", (n, 2), f"{origin}: correspondences")
+            camera, _ = Camera.register(world, pixels, width=width, height=height)
+            return camera
     except ArgumentError as e:
         raise ParseError(f"{origin}: {e}") from None
-    raise ParseError(f"{origin}: expected look_at or intrinsics")
+    raise ParseError(f"{origin}: expected look_at, intrinsics or correspondences")
 
 
 def load_camera(path: str | Path, width: int, height: int) -> Camera:

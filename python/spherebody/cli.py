@@ -202,6 +202,12 @@ def cmd_render(args: argparse.Namespace) -> int:
     window = [w for w in args.window.split(",") if w] if args.window else None
     state.update(pose, window=window)
     width, height = _size(args.size)
+    photo = None
+    if args.over:
+        from .composite import read_image
+
+        photo = read_image(args.over)
+        height, width = photo.shape[:2]  # the picture is the photograph's size
     if args.camera:
         camera = load_camera(args.camera, width, height)
     else:
@@ -220,17 +226,27 @@ def cmd_render(args: argparse.Namespace) -> int:
     light = args.mode == "outline" or suffix == ".svg"
     background = _color(args.background, "--background") if args.background else ((1.0, 1.0, 1.0) if light else (0.0, 0.0, 0.0))
     options = dict(mode=args.mode, highlight=highlight or None, environment=_environment(args.env), background=background)
-    _refuse_overwrite_of_input(out, [p for p in (args.pose, args.model, args.env, args.camera) if p])
+    _refuse_overwrite_of_input(out, [p for p in (args.pose, args.model, args.env, args.camera, args.over) if p])
     if suffix == ".svg":
+        if photo is not None:
+            raise UsageError("--over draws on a photograph: write .png or .npy")
         write_atomic(out, render_svg(state, camera, **options))
-    elif suffix == ".npy":
-        import io
-
-        buf = io.BytesIO()
-        np.save(buf, render(state, camera, **options))
-        write_atomic(out, buf.getvalue())
     else:
-        write_png(render(state, camera, **options), out)
+        if photo is not None:
+            from .composite import render_over
+
+            del options["background"]
+            picture = render_over(state, camera, photo, **options)
+        else:
+            picture = render(state, camera, **options)
+        if suffix == ".npy":
+            import io
+
+            buf = io.BytesIO()
+            np.save(buf, picture)
+            write_atomic(out, buf.getvalue())
+        else:
+            write_png(picture, out)
     print(f"wrote {out}")
     return 0
 
@@ -406,6 +422,7 @@ def parser() -> argparse.ArgumentParser:
     ren.add_argument("--highlight", action="append", metavar="SEG=R,G,B", help="draw a segment in a colour (0..1); repeatable")
     ren.add_argument("--background", metavar="R,G,B", help="background colour (default black; white for outline and SVG)")
     ren.add_argument("--size", default="480x640", help="WIDTHxHEIGHT in pixels")
+    ren.add_argument("--over", metavar="IMAGE", help="draw over this photograph or video's first frame (its size; register the camera with 'correspondences')")
     ren.add_argument("--level", default="full", help="level of detail: full or coarse")
     ren.add_argument("-o", "--output", required=True, help="output: .png, .svg (circles, outline) or .npy (RGBA array)")
     ren.set_defaults(func=cmd_render)

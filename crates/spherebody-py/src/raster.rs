@@ -41,6 +41,34 @@ impl PyCamera {
         Ok(PyCamera { camera: Camera::from_matrices(width, height, intr, r, t, ortho_scale).py_err()? })
     }
 
+    /// Registers a perspective camera from six or more known points: world positions
+    /// (N, 3) and the pixels they appear at (N, 2), by the direct linear transform. Returns
+    /// the camera and a report: intrinsics [fx, fy, cx, cy], rotation, translation, the skew
+    /// dropped, and the reprojection errors (rms_px, max_px).
+    #[staticmethod]
+    #[pyo3(signature = (world, pixels, *, width, height))]
+    fn register<'py>(
+        py: Python<'py>,
+        world: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+        pixels: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+        width: usize,
+        height: usize,
+    ) -> PyResult<(Self, Bound<'py, pyo3::types::PyDict>)> {
+        let (w, _) = f64_data(&world, "world", &[None, Some(3)])?;
+        let (p, _) = f64_data(&pixels, "pixels", &[None, Some(2)])?;
+        let w: Vec<glam::DVec3> = w.chunks_exact(3).map(|c| glam::DVec3::new(c[0], c[1], c[2])).collect();
+        let p: Vec<glam::DVec2> = p.chunks_exact(2).map(|c| glam::DVec2::new(c[0], c[1])).collect();
+        let r = spherebody_core::raster::register::register_dlt(&w, &p, width, height).py_err()?;
+        let d = pyo3::types::PyDict::new(py);
+        d.set_item("intrinsics", r.intrinsics.to_vec())?;
+        d.set_item("rotation", r.rotation.iter().map(|row| row.to_vec()).collect::<Vec<_>>())?;
+        d.set_item("translation", r.translation.to_vec())?;
+        d.set_item("skew", r.skew)?;
+        d.set_item("rms_px", r.rms_px)?;
+        d.set_item("max_px", r.max_px)?;
+        Ok((PyCamera { camera: r.camera }, d))
+    }
+
     /// Pixel coordinates (N, 2) of world points (N, 3); NaN behind a perspective camera.
     fn project<'py>(&self, py: Python<'py>, points: PyArrayLikeDyn<'py, f64, AllowTypeChange>) -> PyResult<Bound<'py, PyAny>> {
         let (d, shape) = f64_data(&points, "points", &[None, Some(3)])?;

@@ -7,6 +7,7 @@
 
 pub mod camera;
 pub mod coverage;
+pub mod register;
 mod buffer;
 mod ellipse;
 mod lines;
