@@ -169,3 +169,17 @@ def test_capture_cli_summarises_a_file():
     r = subprocess.run([str(BIN), "capture", str(CORPUS / "bvh" / "pirouette.bvh")], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert "20 joints" in r.stdout and "592 frames" in r.stdout and "120.0 Hz" in r.stdout and "cm" in r.stdout
+
+
+def test_units_can_be_given_instead_of_guessed(tmp_path):
+    path = CORPUS / "bvh" / "cmu_01_01.bvh"
+    guessed = sb.Capture.load_bvh(path).to_animation()
+    inches = sb.Capture.load_bvh(path).to_animation(0.0254)
+    assert inches.metres_per_unit == 0.0254 and guessed.metres_per_unit == pytest.approx(0.0254 / 0.45)
+    np.testing.assert_allclose(inches.positions() / 0.45, guessed.positions(), rtol=1e-9, atol=1e-12)
+    cli = [sys.executable, "-m", "spherebody.cli", "capture"]
+    r = subprocess.run([*cli, "--units", "in", path], capture_output=True, text=True)
+    assert r.returncode == 0 and "units: in (0.0254 m per unit, as given)" in r.stdout
+    amc = CORPUS / "asfamc" / "pirouette.amc"
+    r = subprocess.run([*cli, "--units", "cm", amc, "--asf", amc.with_suffix(".asf")], capture_output=True, text=True)
+    assert r.returncode == 2 and "--units applies to BVH" in r.stderr

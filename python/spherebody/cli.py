@@ -6,7 +6,7 @@
     spherebody contacts POSE_OR_MOTION [--env FILE] [--other POSE] [--format text|json|csv]
     spherebody render [POSE] [--mode M] [--view V | --camera FILE] [--env FILE] [--window SEGS]
                       [--highlight SEG=R,G,B] [--size WxH] -o OUT.png|svg|npy
-    spherebody capture FILE.bvh | FILE.amc --asf FILE.asf   import a capture and summarise it
+    spherebody capture FILE.bvh [--units U] | FILE.amc --asf FILE.asf   import a capture, summarise it
     spherebody animate MOTION [--asf F] [--mode M] [--slow K] -o OUT.mp4|DIR   video + contacts
     spherebody fit MESH_OR_SECTIONS [--tolerance M | --spheres N] [--min-radius M]
                    [--max-radius M] -o SPHERES.json          sphere decomposition + metrics
@@ -262,12 +262,16 @@ def cmd_capture(args: argparse.Namespace) -> int:
         for label, miss in zip(m.labels, missing):
             print(f"  {label}" + (f"  (missing {miss:.0%})" if miss > 0 else ""))
         return 0
-    anim, capture = _load_animation(path, args.asf, args.fps, frames_mismatch_ok=args.frames_mismatch_ok)
+    anim, capture = _load_animation(path, args.asf, args.fps, frames_mismatch_ok=args.frames_mismatch_ok, units=args.units)
     if capture is None:
         kind, channels, unit = "ASF/AMC", None, f"{anim.metres_per_unit:g} m per unit (from :units)"
     else:
-        scale, name = capture.guess_units()
-        kind, channels, unit = "BVH", capture.channels, f"{name} ({scale:g} m per unit, guessed from the rest skeleton)"
+        if args.units == "auto":
+            scale, name = capture.guess_units()
+            unit = f"{name} ({scale:g} m per unit, guessed from the rest skeleton)"
+        else:
+            unit = f"{args.units} ({UNITS[args.units]:g} m per unit, as given)"
+        kind, channels = "BVH", capture.channels
         for w in capture.warnings:
             print(f"warning: {w}")
     rate = 1.0 / anim.frame_time_s
@@ -282,18 +286,29 @@ def cmd_capture(args: argparse.Namespace) -> int:
     return 0
 
 
-def _load_animation(path: Path, asf: str | None, fps: float, *, frames_mismatch_ok: bool = False):
-    """A BVH or ASF/AMC take as an Animation, and the BVH Capture it came from (None for AMC)."""
+# Metres per BVH unit for --units (CMU's ASF unit is 0.0254 / 0.45 m; GUIDE §6).
+UNITS = {"m": 1.0, "cm": 0.01, "mm": 0.001, "in": 0.0254, "cmu": 0.0254 / 0.45}
+
+
+def _load_animation(path: Path, asf: str | None, fps: float, *, frames_mismatch_ok: bool = False, units: str = "auto"):
+    """A BVH or ASF/AMC take as an Animation, and the BVH Capture it came from (None for AMC).
+    ``units`` names the BVH's length unit (``auto``: guessed from the rest skeleton)."""
     from ._core import Animation, Capture
 
     if path.suffix.lower() == ".amc":
         if not asf:
             raise UsageError(f"{path}: an AMC motion needs its skeleton: --asf FILE.asf")
+        if units != "auto":
+            raise UsageError("--units applies to BVH files; an ASF states its own (:units)")
         return Animation.load_asf_amc(asf, path, fps=fps), None
     if path.suffix.lower() != ".bvh":
         raise UsageError(f"{path}: expected a .bvh file, or an .amc file with --asf")
     capture = Capture.load_bvh(path, frames_mismatch_ok=frames_mismatch_ok)
-    return capture.to_animation(), capture
+    return capture.to_animation(None if units == "auto" else UNITS[units]), capture
+
+
+def _add_units_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--units", choices=("auto", *UNITS), default="auto", help="BVH length unit (default: guessed from the rest skeleton)")
 
 
 def cmd_animate(args: argparse.Namespace) -> int:
@@ -302,7 +317,7 @@ def cmd_animate(args: argparse.Namespace) -> int:
 
     body = _body(args)
     motion = Path(args.motion)
-    anim, _ = _load_animation(motion, args.asf, args.fps_in)
+    anim, _ = _load_animation(motion, args.asf, args.fps_in, units=args.units)
     width, height = _size(args.size)
     out = Path(args.output)
     if out.suffix and out.suffix.lower() != ".mp4":
@@ -432,6 +447,7 @@ def parser() -> argparse.ArgumentParser:
     cap.add_argument("--asf", metavar="FILE", help="the ASF skeleton of an AMC motion")
     cap.add_argument("--fps", type=float, default=120.0, help="AMC frame rate (not stored in the file; CMU: 120)")
     cap.add_argument("--frames-mismatch-ok", action="store_true", help="accept a Frames: count that disagrees with the data (warn)")
+    _add_units_option(cap)
     cap.set_defaults(func=cmd_capture)
 
     ani = sub.add_parser("animate", help="a capture file (BVH, ASF/AMC) on the sphere body, to MP4 or PNGs, with contacts")
@@ -448,6 +464,7 @@ def parser() -> argparse.ArgumentParser:
     ani.add_argument("--fps", type=float, help="video frame rate (default: the file's, at most 60)")
     ani.add_argument("--no-contacts", action="store_true", help="no contact highlighting or listing")
     ani.add_argument("-o", "--output", required=True, help="OUT.mp4, or a folder for a PNG sequence")
+    _add_units_option(ani)
     ani.set_defaults(func=cmd_animate)
 
     fit = sub.add_parser("fit", help="fit spheres to a mesh (OBJ, STL, PLY) or cross-sections (JSON) and print the metrics")
