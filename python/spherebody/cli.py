@@ -313,7 +313,7 @@ def _add_units_option(p: argparse.ArgumentParser) -> None:
 
 def cmd_animate(args: argparse.Namespace) -> int:
     from .animate import render_video
-    from .retarget import retarget
+    from .retarget import retarget, skeleton_motion
 
     body = _body(args)
     motion = Path(args.motion)
@@ -326,7 +326,16 @@ def cmd_animate(args: argparse.Namespace) -> int:
         raise UsageError(f"--slow {args.slow}: expected > 0")
     _refuse_overwrite_of_input(str(out), [p for p in (args.motion, args.asf, args.model, args.env) if p])
     try:
-        r = retarget(body, anim)
+        if args.skeleton:
+            body, r = skeleton_motion(anim, up=args.up)
+        else:
+            try:
+                r = retarget(body, anim)
+            except ValueError as e:
+                if args.model:
+                    raise
+                print(f"{motion.name}: {e}; drawing the file's own skeleton as spheres (--skeleton)")
+                body, r = skeleton_motion(anim, up=args.up)
         video = render_video(
             body, r.rotations_wxyz, r.frame_time_s, out, translations=r.translations, mode=args.mode, view=args.view,
             size=(width, height), environment=_environment(args.env), slow=args.slow, fps=args.fps, contacts=not args.no_contacts,
@@ -465,6 +474,8 @@ def parser() -> argparse.ArgumentParser:
     ani.add_argument("--no-contacts", action="store_true", help="no contact highlighting or listing")
     ani.add_argument("-o", "--output", required=True, help="OUT.mp4, or a folder for a PNG sequence")
     _add_units_option(ani)
+    ani.add_argument("--skeleton", action="store_true", help="draw the file's own skeleton as spheres instead of retargeting onto the body")
+    ani.add_argument("--up", choices=("y", "z"), help="with --skeleton: the file's up axis (default: the rest skeleton's taller axis)")
     ani.set_defaults(func=cmd_animate)
 
     fit = sub.add_parser("fit", help="fit spheres to a mesh (OBJ, STL, PLY) or cross-sections (JSON) and print the metrics")

@@ -246,3 +246,34 @@ def retarget(body: Body, anim: Animation, rig: str | None = None, mapping: dict 
         unmapped_joints=[n for n in anim.joint_names if n not in used],
         unmapped_segments=[s for s in body.segment_names if s not in mapped and s != "stage"],
     )
+
+
+# Turning a y-up capture world into the project's z-up one: +90° about x (y → z).
+_Y_UP_TO_Z_UP = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
+
+
+def skeleton_motion(anim: Animation, *, up: str | None = None, mass_kg: float = 70.0) -> tuple[Body, Retargeted]:
+    """A sphere body made from the capture's own skeleton (``Animation.skeleton_body``) and
+    the per-frame inputs that pose it: the file's local rotations as they are, the roots'
+    translations, the whole turned so that ``up`` ("y" or "z"; default: the axis along which
+    the rest skeleton is taller) points up. For files no joint map fits."""
+    body = anim.skeleton_body(mass_kg=mass_kg)
+    parents = np.asarray(anim.parents)
+    rest = np.zeros((anim.n_joints, 3))
+    for j in range(anim.n_joints):
+        if parents[j] >= 0:
+            rest[j] = rest[parents[j]] + anim.offsets[j]
+    if up is None:
+        extent = rest.max(axis=0) - rest.min(axis=0)
+        up = "y" if extent[1] >= extent[2] else "z"
+    if up not in ("y", "z"):
+        raise ValueError(f"up axis '{up}': expected y or z")
+    turn = _Y_UP_TO_Z_UP if up == "y" else np.eye(3)
+    rotations = np.array(anim.rotations_wxyz)
+    translations = np.array(anim.translations)
+    roots = parents < 0
+    translations[:, ~roots] = 0.0  # only the roots slide; the bones' offsets are the model's
+    rotations[:, roots] = quat_from_matrix(turn @ quat_to_matrix(rotations[:, roots]))
+    translations[:, roots] = translations[:, roots] @ turn.T
+    retargeted = Retargeted(rotations, translations, anim.frame_time_s, "skeleton", 1.0, turn)
+    return body, retargeted

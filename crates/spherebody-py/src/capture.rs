@@ -158,6 +158,15 @@ impl PyAnimation {
         Ok(PyAnimation { anim })
     }
 
+    /// A sphere body made from this skeleton itself (a segment per joint, spheres along the
+    /// bones), which `rotations_wxyz` and `translations` pose directly: for files no joint map
+    /// fits.
+    #[pyo3(signature = (*, mass_kg = 70.0))]
+    fn skeleton_body(&self, mass_kg: f64) -> PyResult<crate::body::PyBody> {
+        let model = spherebody_core::capture::skeleton_body::skeleton_body(&self.anim, mass_kg).py_err()?;
+        Ok(crate::body::PyBody { model: std::sync::Arc::new(model) })
+    }
+
     #[getter]
     fn joint_names(&self) -> Vec<String> {
         self.anim.names.clone()
