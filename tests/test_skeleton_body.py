@@ -62,3 +62,24 @@ def test_animate_falls_back_to_the_skeleton_for_unknown_rigs(tmp_path):
     with av.open(str(out)) as c:
         frames = list(c.decode(video=0))
     assert len(frames) == 4 and frames[0].width == 160
+
+
+def test_a_user_map_file_drives_the_body(tmp_path):
+    import json
+
+    from spherebody.retarget import rig_map
+
+    # The built-in CMU BVH map written out as a user's file gives the same motion.
+    body = sb.Body.default()
+    doc = {"format": "spherebody.rigmap", "version": 1, "segments": {k: list(v) for k, v in rig_map("cmu-bvh").items()}}
+    (tmp_path / "map.json").write_text(json.dumps(doc))
+    bvh = CORPUS / "bvh" / "cmu_01_01.bvh"
+    out = tmp_path / "m.mp4"
+    cli = [sys.executable, "-m", "spherebody.cli", "animate", bvh, "--size", "160x120", "--no-contacts"]
+    r = subprocess.run([*cli, "--map", tmp_path / "map.json", "-o", out], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "rig custom" in r.stdout
+    doc["segments"]["l_tail"] = ["Hips", "Hips", "Spine"]
+    (tmp_path / "bad.json").write_text(json.dumps(doc))
+    r = subprocess.run([*cli, "--map", tmp_path / "bad.json", "-o", out], capture_output=True, text=True)
+    assert r.returncode == 2 and "segments.l_tail" in r.stderr and "Traceback" not in r.stderr

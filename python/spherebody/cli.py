@@ -313,7 +313,7 @@ def _add_units_option(p: argparse.ArgumentParser) -> None:
 
 def cmd_animate(args: argparse.Namespace) -> int:
     from .animate import render_video
-    from .retarget import retarget, skeleton_motion
+    from .retarget import load_map, retarget, skeleton_motion
 
     body = _body(args)
     motion = Path(args.motion)
@@ -324,15 +324,16 @@ def cmd_animate(args: argparse.Namespace) -> int:
         raise UsageError(f"{out}: expected an .mp4 file, or a folder for a PNG sequence")
     if args.slow <= 0:
         raise UsageError(f"--slow {args.slow}: expected > 0")
-    _refuse_overwrite_of_input(str(out), [p for p in (args.motion, args.asf, args.model, args.env) if p])
+    _refuse_overwrite_of_input(str(out), [p for p in (args.motion, args.asf, args.model, args.env, args.map) if p])
     try:
         if args.skeleton:
             body, r = skeleton_motion(anim, up=args.up)
         else:
+            mapping = load_map(args.map, body) if args.map else None
             try:
-                r = retarget(body, anim)
+                r = retarget(body, anim, mapping=mapping)
             except ValueError as e:
-                if args.model:
+                if args.model or mapping:
                     raise
                 print(f"{motion.name}: {e}; drawing the file's own skeleton as spheres (--skeleton)")
                 body, r = skeleton_motion(anim, up=args.up)
@@ -474,6 +475,7 @@ def parser() -> argparse.ArgumentParser:
     ani.add_argument("--no-contacts", action="store_true", help="no contact highlighting or listing")
     ani.add_argument("-o", "--output", required=True, help="OUT.mp4, or a folder for a PNG sequence")
     _add_units_option(ani)
+    ani.add_argument("--map", metavar="FILE", help="joint map JSON (spherebody.rigmap) for a rig the built-in maps do not know")
     ani.add_argument("--skeleton", action="store_true", help="draw the file's own skeleton as spheres instead of retargeting onto the body")
     ani.add_argument("--up", choices=("y", "z"), help="with --skeleton: the file's up axis (default: the rest skeleton's taller axis)")
     ani.set_defaults(func=cmd_animate)

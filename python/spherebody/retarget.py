@@ -98,6 +98,34 @@ def rig_map(rig: str) -> dict[str, tuple[str, str, str]]:
     return out
 
 
+def load_map(path: str, body: Body) -> dict[str, tuple[str, str, str]]:
+    """A user's joint map (``spherebody.rigmap`` JSON, docs/formats.md): per body segment, the
+    file joint driving it and the two points (joints, or ``END:joint`` end sites) whose
+    direction is the segment's long axis."""
+    import json
+
+    from ._core import ParseError
+
+    try:
+        with open(path, encoding="utf-8") as f:
+            doc = json.load(f)
+    except json.JSONDecodeError as e:
+        raise ParseError(f"{path}:{e.lineno}:{e.colno}: {e.msg}") from None
+    if not isinstance(doc, dict) or doc.get("format") != "spherebody.rigmap" or doc.get("version") != 1:
+        raise ParseError(f'{path}: expected an object with "format": "spherebody.rigmap", "version": 1')
+    segments = doc.get("segments")
+    if not isinstance(segments, dict) or not segments:
+        raise ParseError(f"{path}: segments: expected an object of segment: [joint, from, to]")
+    out = {}
+    for seg, entry in segments.items():
+        if seg not in body.segment_names:
+            raise ParseError(f"{path}: segments.{seg}: not a segment of the body; valid: {', '.join(body.segment_names[1:])}")
+        if not (isinstance(entry, list) and len(entry) == 3 and all(isinstance(e, str) and e for e in entry)):
+            raise ParseError(f"{path}: segments.{seg}: expected [driving joint, direction from, direction to]")
+        out[seg] = tuple(entry)
+    return out
+
+
 def _points(anim: Animation) -> dict[str, int]:
     names = {n: i for i, n in enumerate(anim.joint_names)}
     for e, (j, _) in enumerate(anim.end_sites):
