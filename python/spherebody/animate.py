@@ -56,6 +56,23 @@ def resample(rotations: np.ndarray, translations: np.ndarray | None, frame_time_
     return q, tr, times
 
 
+def resample_motion(body, motion, fps: float):
+    """The motion at another frame rate (``fps`` frames per second): rotations by slerp,
+    translations and twists linearly, the same span of time, the same reference."""
+    from ._core import Motion
+
+    if not (np.isfinite(fps) and fps > 0):
+        raise ValueError(f"frame rate {fps}: expected a positive number")
+    q, tr, times = resample(motion.rotations_wxyz, motion.translations, motion.frame_time_s, fps, 1.0)
+    twist = motion.twist_rad
+    if twist is not None:
+        s = np.clip(times / motion.frame_time_s, 0.0, len(twist) - 1)
+        i0 = np.clip(np.floor(s).astype(int), 0, len(twist) - 1)
+        i1 = np.minimum(i0 + 1, len(twist) - 1)
+        twist = twist[i0] * (1 - (s - i0))[:, None] + twist[i1] * (s - i0)[:, None]
+    return Motion(body, q, frame_time_s=1.0 / fps, translations=tr, twist_rad=twist, template=motion.template)
+
+
 @dataclass
 class Video:
     path: Path

@@ -6,7 +6,8 @@
     spherebody contacts POSE_OR_MOTION [--env FILE] [--other POSE] [--format text|json|csv]
     spherebody render [POSE] [--mode M] [--view V | --camera FILE] [--env FILE] [--window SEGS]
                       [--highlight SEG=R,G,B] [--size WxH] -o OUT.png|svg|npy
-    spherebody capture FILE.bvh [--units U] | FILE.amc --asf FILE.asf   import a capture, summarise it
+    spherebody capture FILE.bvh [--units U] | FILE.amc --asf FILE.asf [-o MOTION.json [--fps-out HZ]]
+                                            import a capture, summarise it, write it as a motion
     spherebody animate MOTION [--asf F] [--mode M] [--slow K] -o OUT.mp4|DIR   video + contacts
     spherebody fit MESH_OR_SECTIONS [--tolerance M | --spheres N] [--min-radius M]
                    [--max-radius M] -o SPHERES.json          sphere decomposition + metrics
@@ -283,7 +284,27 @@ def cmd_capture(args: argparse.Namespace) -> int:
         while p >= 0:
             depth, p = depth + 1, parents[p]
         print(f"  {'  ' * depth}{name}" + (f"  [{' '.join(channels[j])}]" if channels else ""))
+    if args.output:
+        _write_motion(args, anim, path)
     return 0
+
+
+def _write_motion(args: argparse.Namespace, anim, path: Path) -> None:
+    """The capture retargeted onto the body, as the project's motion file (resampled with --fps-out)."""
+    from .animate import resample_motion
+    from .retarget import load_map, retarget
+
+    body = _body(args)
+    _refuse_overwrite_of_input(args.output, [p for p in (args.file, args.asf, args.map, args.model) if p])
+    try:
+        r = retarget(body, anim, mapping=load_map(args.map, body) if args.map else None)
+        motion = Motion(body, r.rotations_wxyz, frame_time_s=r.frame_time_s, translations=r.translations)
+        if args.fps_out:
+            motion = resample_motion(body, motion, args.fps_out)
+    except ValueError as e:
+        raise UsageError(str(e)) from None
+    motion.save(args.output)
+    print(f"wrote {args.output}: {motion.n_frames} frames at {1 / motion.frame_time_s:g} Hz on {body.name} (rig {r.rig})")
 
 
 # Metres per BVH unit for --units (CMU's ASF unit is 0.0254 / 0.45 m; GUIDE §6).
@@ -458,6 +479,11 @@ def parser() -> argparse.ArgumentParser:
     cap.add_argument("--fps", type=float, default=120.0, help="AMC frame rate (not stored in the file; CMU: 120)")
     cap.add_argument("--frames-mismatch-ok", action="store_true", help="accept a Frames: count that disagrees with the data (warn)")
     _add_units_option(cap)
+    cap.add_argument("-o", "--output", metavar="MOTION.json", help="also write the take retargeted onto the body as a spherebody.motion file")
+    cap.add_argument("--fps-out", type=float, metavar="HZ", help="with -o: resample to this frame rate (quaternion slerp)")
+    cap.add_argument("--map", metavar="FILE", help="with -o: joint map JSON (spherebody.rigmap)")
+    cap.add_argument("--model", help="with -o: model JSON file (default: the default body)")
+    _add_body_options(cap)
     cap.set_defaults(func=cmd_capture)
 
     ani = sub.add_parser("animate", help="a capture file (BVH, ASF/AMC) on the sphere body, to MP4 or PNGs, with contacts")
