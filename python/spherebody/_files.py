@@ -6,6 +6,7 @@ from __future__ import annotations
 import os
 import tempfile
 from pathlib import Path
+from typing import Any
 
 
 def write_atomic(path: str | os.PathLike[str], data: str | bytes) -> Path:
@@ -29,3 +30,18 @@ def write_atomic(path: str | os.PathLike[str], data: str | bytes) -> Path:
             pass
         raise
     return target
+
+
+def read_json(path: str | os.PathLike[str]) -> Any:
+    """A JSON file's value; a file that cannot be read is a FileError, bad JSON a ParseError
+    naming file:line:column."""
+    import json
+
+    from ._core import FileError, ParseError
+
+    try:
+        return json.loads(Path(path).read_text(encoding="utf-8"))
+    except json.JSONDecodeError as e:
+        raise ParseError(f"{path}:{e.lineno}:{e.colno}: {e.msg}") from None
+    except OSError as e:
+        raise FileError(f"{path}: {e.strerror}") from None

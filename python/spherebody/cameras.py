@@ -10,13 +10,13 @@ from the command line.
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from ._core import ArgumentError, Camera, FileError, ParseError
+from ._core import ArgumentError, Camera, ParseError
+from ._files import read_json
 
 
 def _numbers(doc: dict, key: str, shape: tuple[int, ...], origin: str) -> np.ndarray:
@@ -70,10 +70,4 @@ def camera_from_dict(doc: Any, width: int, height: int, origin: str = "camera") 
 
 
 def load_camera(path: str | Path, width: int, height: int) -> Camera:
-    try:
-        doc = json.loads(Path(path).read_text())
-    except json.JSONDecodeError as e:
-        raise ParseError(f"{path}:{e.lineno}:{e.colno}: {e.msg}") from None
-    except OSError as e:
-        raise FileError(f"{path}: {e.strerror}") from None
-    return camera_from_dict(doc, width, height, str(path))
+    return camera_from_dict(read_json(path), width, height, str(path))

@@ -37,8 +37,7 @@ class SphereFit:
     def within_tolerance(self) -> bool:
         """Both one-sided Hausdorff distances (protrusion, gap) within the tolerance, up to
         the metrics' sampling resolution for the gap."""
-        m = self.metrics
-        return m["protrusion_max_m"] <= self.tolerance_m * (1 + 1e-6) and m["gap_max_m"] <= self.tolerance_m + m["resolution_m"]
+        return not self.misses()
 
     def misses(self) -> list[str]:
         """One line per measure that misses the tolerance (empty when the fit is within it)."""

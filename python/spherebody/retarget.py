@@ -102,15 +102,10 @@ def load_map(path: str, body: Body) -> dict[str, tuple[str, str, str]]:
     """A user's joint map (``spherebody.rigmap`` JSON, docs/formats.md): per body segment, the
     file joint driving it and the two points (joints, or ``END:joint`` end sites) whose
     direction is the segment's long axis."""
-    import json
-
     from ._core import ParseError
+    from ._files import read_json
 
-    try:
-        with open(path, encoding="utf-8") as f:
-            doc = json.load(f)
-    except json.JSONDecodeError as e:
-        raise ParseError(f"{path}:{e.lineno}:{e.colno}: {e.msg}") from None
+    doc = read_json(path)
     if not isinstance(doc, dict) or doc.get("format") != "spherebody.rigmap" or doc.get("version") != 1:
         raise ParseError(f'{path}: expected an object with "format": "spherebody.rigmap", "version": 1')
     segments = doc.get("segments")
@@ -124,6 +119,19 @@ def load_map(path: str, body: Body) -> dict[str, tuple[str, str, str]]:
             raise ParseError(f"{path}: segments.{seg}: expected [driving joint, direction from, direction to]")
         out[seg] = tuple(entry)
     return out
+
+
+def _rest_points(anim: Animation) -> np.ndarray:
+    """The capture's rest skeleton (all rotations identity, roots at the origin): joints, then
+    end sites, by cumulative offsets (a loop over joints, not frames)."""
+    rest = np.zeros((anim.n_joints + len(anim.end_sites), 3))
+    off, parents = anim.offsets, anim.parents
+    for j in range(anim.n_joints):
+        if parents[j] >= 0:
+            rest[j] = rest[parents[j]] + off[j]
+    for e, (j, o) in enumerate(anim.end_sites):
+        rest[anim.n_joints + e] = rest[j] + o
+    return rest
 
 
 def _points(anim: Animation) -> dict[str, int]:
@@ -184,13 +192,7 @@ def retarget(body: Body, anim: Animation, rig: str | None = None, mapping: dict 
     missing = sorted({p for entry in table.values() for p in entry if p not in points})
     if missing:
         raise ValueError(f"rig '{rig}': the file has no joint {', '.join(missing[:5])}")
-    # The capture's rest skeleton (all rotations identity): cumulative offsets.
-    rest = np.zeros((anim.n_joints + len(anim.end_sites), 3))
-    off, parents = anim.offsets, anim.parents
-    for j in range(anim.n_joints):
-        rest[j] = (rest[parents[j]] if parents[j] >= 0 else 0.0) + (off[j] if parents[j] >= 0 else 0.0)
-    for e, (j, o) in enumerate(anim.end_sites):
-        rest[anim.n_joints + e] = rest[j] + o
+    rest = _rest_points(anim)
     for seg, (_, a, b) in table.items():
         if np.linalg.norm(rest[points[b]] - rest[points[a]]) < 1e-9:
             raise ValueError(f"map entry {seg}: '{a}' and '{b}' coincide in the rest skeleton; choose points apart")
@@ -287,11 +289,8 @@ def skeleton_motion(anim: Animation, *, up: str | None = None, mass_kg: float = 
     the rest skeleton is taller) points up. For files no joint map fits."""
     body = anim.skeleton_body(mass_kg=mass_kg)
     parents = np.asarray(anim.parents)
-    rest = np.zeros((anim.n_joints, 3))
-    for j in range(anim.n_joints):
-        if parents[j] >= 0:
-            rest[j] = rest[parents[j]] + anim.offsets[j]
     if up is None:
+        rest = _rest_points(anim)[: anim.n_joints]
         extent = rest.max(axis=0) - rest.min(axis=0)
         up = "y" if extent[1] >= extent[2] else "z"
     if up not in ("y", "z"):

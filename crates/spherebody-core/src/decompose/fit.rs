@@ -429,12 +429,14 @@ fn check(opts: &FitOptions, solid: &Solid) -> Result<()> {
     Ok(())
 }
 
-fn cover(p: &Problem, eps: f64, opts: &FitOptions, limit: usize) -> Option<Spheres> {
+/// The spheres at tolerance `eps`, pruned to at most `target`; None when the cover needs
+/// more than `limit` spheres.
+fn cover(p: &Problem, eps: f64, opts: &FitOptions, limit: usize, target: usize) -> Option<Spheres> {
     let mut c = Cover::new(p, eps, opts);
     if !c.run(opts, limit) {
         return None;
     }
-    c.prune(usize::MAX);
+    c.prune(target);
     Some(c.spheres)
 }
 
@@ -446,7 +448,7 @@ pub fn fit(solid: &Solid, opts: &FitOptions) -> Result<Spheres> {
         return Err(Error::value(format!("tolerance {eps} m: expected a positive number")));
     }
     let p = Problem::new(solid, 0.5 * eps);
-    Ok(cover(&p, eps, opts, usize::MAX).expect("no limit"))
+    Ok(cover(&p, eps, opts, usize::MAX, usize::MAX).expect("no limit"))
 }
 
 /// Fits exactly `n` spheres (seeds included) at the smallest tolerance that allows them;
@@ -470,7 +472,7 @@ pub fn fit_count(solid: &Solid, opts: &FitOptions, n: usize) -> Result<(Spheres,
     // Two probes a round, one per core: the bracket shrinks threefold per round.
     for _ in 0..9 {
         let (m1, m2) = (lo + (hi - lo) / 3.0, lo + 2.0 * (hi - lo) / 3.0);
-        let (r1, r2) = rayon::join(|| cover(&p, m1.exp(), opts, limit), || cover(&p, m2.exp(), opts, limit));
+        let (r1, r2) = rayon::join(|| cover(&p, m1.exp(), opts, limit, usize::MAX), || cover(&p, m2.exp(), opts, limit, usize::MAX));
         let fits = |r: &Option<Spheres>| r.as_ref().is_some_and(|s| s.len() <= n);
         let count = |r: &Option<Spheres>| r.as_ref().map(|s| s.len()).unwrap_or(usize::MAX);
         if fits(&r1) {
@@ -494,12 +496,8 @@ pub fn fit_count(solid: &Solid, opts: &FitOptions, n: usize) -> Result<(Spheres,
     // A tolerance that needs a few more than n, pruned to n, beats one that needs fewer.
     if let (Some((eps, count)), Some(b)) = (best_lo, &best_hi) {
         if b.0.len() < n && count <= limit {
-            let mut c = Cover::new(&p, eps, opts);
-            if c.run(opts, usize::MAX) {
-                c.prune(n);
-                if c.spheres.len() == n {
-                    return Ok((c.spheres, eps));
-                }
+            if let Some(s) = cover(&p, eps, opts, usize::MAX, n).filter(|s| s.len() == n) {
+                return Ok((s, eps));
             }
         }
     }

@@ -34,14 +34,6 @@ pub struct Metrics {
     pub resolution_m: f64,
 }
 
-impl Metrics {
-    /// Whether both one-sided Hausdorff distances are within `tolerance` (up to the
-    /// sampling resolution for the gap).
-    pub fn within(&self, tolerance: f64) -> bool {
-        self.protrusion_max_m <= tolerance * (1.0 + 1e-6) && self.gap_max_m <= tolerance * (1.0 + 1e-6)
-    }
-}
-
 /// Spheres in a grid by centre, for union queries.
 struct Union<'a> {
     s: &'a Spheres,
@@ -57,9 +49,7 @@ impl Union<'_> {
     }
     /// Distance from `p` to the union (0 inside).
     fn distance(&self, p: DVec3) -> f64 {
-        let mut inside = false;
-        self.grid.near(p, self.rmax, |k| inside |= self.s.centers[k].distance_squared(p) <= self.s.radii[k] * self.s.radii[k]);
-        if inside {
+        if self.contains(p) {
             return 0.0;
         }
         (0..self.s.len()).map(|k| self.s.centers[k].distance(p) - self.s.radii[k]).fold(f64::INFINITY, f64::min).max(0.0)

@@ -87,16 +87,7 @@ impl Shape {
                 let rect = |z: f64| vec![DVec3::new(-a / 2.0, -b / 2.0, z), DVec3::new(a / 2.0, -b / 2.0, z), DVec3::new(a / 2.0, b / 2.0, z), DVec3::new(-a / 2.0, b / 2.0, z)];
                 (vec![rect(-c / 2.0), rect(c / 2.0)], false)
             }
-            Shape::Torus(big, r) => {
-                let meridian = |phi: f64| -> Vec<DVec3> {
-                    (0..64).map(|i| {
-                        let t = TAU * i as f64 / 64.0;
-                        let rho = big + r * t.cos();
-                        DVec3::new(rho * phi.cos(), rho * phi.sin(), r * t.sin())
-                    }).collect()
-                };
-                ((0..n.max(8)).map(|k| meridian(TAU * k as f64 / n.max(8) as f64)).collect(), true)
-            }
+            Shape::Torus(big, r) => ((0..n.max(8)).map(|k| meridian(big, r, TAU * k as f64 / n.max(8) as f64, 64)).collect(), true),
         }
     }
 
@@ -124,14 +115,7 @@ impl Shape {
         let rings: Vec<Vec<DVec3>> = match *self {
             Shape::Box(..) => return self.box_mesh(),
             Shape::Torus(big, r) => {
-                let mut rings: Vec<Vec<DVec3>> = (0..=m).map(|k| {
-                    let phi = TAU * k as f64 / m as f64;
-                    (0..m / 2).map(|i| {
-                        let t = TAU * i as f64 / (m / 2) as f64;
-                        let rho = big + r * t.cos();
-                        DVec3::new(rho * phi.cos(), rho * phi.sin(), r * t.sin())
-                    }).collect()
-                }).collect();
+                let mut rings: Vec<Vec<DVec3>> = (0..=m).map(|k| meridian(big, r, TAU * k as f64 / m as f64, m / 2)).collect();
                 rings[m] = rings[0].clone();
                 return loft_rings(&rings, true, "torus").expect("a torus lofts");
             }
@@ -179,6 +163,15 @@ impl Shape {
         let (mesh, _) = TriMesh::new(vertices, triangles, "box").and_then(|m| m.repaired("box")).expect("a box meshes");
         mesh
     }
+}
+
+/// The torus's meridian circle at azimuth `phi`, `n` points.
+fn meridian(big: f64, r: f64, phi: f64, n: usize) -> Vec<DVec3> {
+    (0..n).map(|i| {
+        let t = TAU * i as f64 / n as f64;
+        let rho = big + r * t.cos();
+        DVec3::new(rho * phi.cos(), rho * phi.sin(), r * t.sin())
+    }).collect()
 }
 
 /// An ellipse outline of 64 points resampled to `m` points at even parameter angles.

@@ -1,5 +1,6 @@
 //! Cross-sectional outlines as JSON (`spherebody.sections`, version 1; docs/formats.md):
-//! the input of a fit from sections, as digitised from x-rays or a survey.
+//! the input of a fit from sections, as digitised from x-rays or a survey (files are read
+//! through [`crate::io::mesh_files::load_mesh`], by their `.json` extension).
 //!
 //! ```json
 //! {"format": "spherebody.sections", "version": 1, "closed": false,
@@ -9,11 +10,9 @@
 use crate::decompose::loft::loft_outlines;
 use crate::decompose::TriMesh;
 use crate::error::{Error, Result};
-use crate::io::files::read_text;
 use crate::io::model_json::parse_json;
 use glam::DVec3;
 use serde::Deserialize;
-use std::path::Path;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -33,10 +32,6 @@ pub fn sections_from_json(text: &str, origin: &str) -> Result<TriMesh> {
     }
     let outlines: Vec<Vec<DVec3>> = f.outlines.iter().map(|o| o.iter().map(|p| DVec3::from_array(*p)).collect()).collect();
     loft_outlines(&outlines, f.closed, origin)
-}
-
-pub fn load_sections(path: &Path) -> Result<TriMesh> {
-    sections_from_json(&read_text(path)?, &path.display().to_string())
 }
 
 #[cfg(test)]
