@@ -7,13 +7,15 @@ export VIRTUAL_ENV := $(CURDIR)/$(VENV)
 
 RUST_SOURCES := $(shell find crates -name '*.rs' -o -name '*.json' -o -name Cargo.toml) Cargo.toml Cargo.lock
 PY_SOURCES   := $(shell find python -name '*.py' -o -name '*.pyi') pyproject.toml
+PAGE_SOURCES := $(shell find viewer/src -name '*.ts') viewer/index.html viewer/vite.config.ts viewer/tsconfig.json
+SUDO         := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: demo test build rust-test py-test bench golden model clean
+.PHONY: demo test build rust-test py-test viewer-test bench golden model clean
 
 $(STAMPS)/venv: constraints.txt
 	@command -v cargo >/dev/null || { echo "cargo not found: install Rust (https://rustup.rs)"; exit 2; }
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/pip install -q --disable-pip-version-check -c constraints.txt maturin numpy pytest hypothesis mujoco python-fcl scipy coal pillow av rich ezc3d
+	$(BIN)/pip install -q --disable-pip-version-check -c constraints.txt maturin numpy pytest hypothesis mujoco python-fcl scipy coal pillow av rich ezc3d playwright
 	$(BIN)/pip install -q --disable-pip-version-check --no-deps -c constraints.txt pybvh
 	@mkdir -p $(STAMPS) && touch $@
 
@@ -21,7 +23,22 @@ $(STAMPS)/build: $(STAMPS)/venv $(RUST_SOURCES) $(PY_SOURCES)
 	$(BIN)/maturin develop --release --locked -q
 	@touch $@
 
-build: $(STAMPS)/build
+# The browser viewer's page (TypeScript, three.js, vite), built into the Python package.
+$(STAMPS)/npm: viewer/package.json viewer/package-lock.json
+	@command -v npm >/dev/null || { echo "npm not found: install Node.js 20 or later (https://nodejs.org)"; exit 2; }
+	cd viewer && npm ci --no-audit --no-fund --loglevel=error
+	@mkdir -p $(STAMPS) && touch $@
+
+$(STAMPS)/page: $(STAMPS)/npm $(PAGE_SOURCES)
+	cd viewer && npm run --silent build -- --logLevel warn
+	@touch $@
+
+# Headless Chromium for the browser tests (Debian's package, driven by Playwright).
+$(STAMPS)/chromium:
+	@command -v chromium >/dev/null || { $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq chromium >/dev/null; }
+	@mkdir -p $(STAMPS) && touch $@
+
+build: $(STAMPS)/build $(STAMPS)/page
 
 demo: build
 	$(BIN)/spherebody demo
@@ -29,10 +46,13 @@ demo: build
 rust-test:
 	cargo test --release --locked -p spherebody-core
 
-py-test: build
+viewer-test: $(STAMPS)/npm
+	cd viewer && npx tsc --noEmit && npx vitest run --silent
+
+py-test: build $(STAMPS)/chromium
 	$(BIN)/python -m pytest -q
 
-test: build rust-test py-test
+test: build rust-test viewer-test py-test
 
 # Peers for the display benchmark (not needed by the tests).
 $(STAMPS)/bench-deps: $(STAMPS)/venv
@@ -56,4 +76,4 @@ golden: build
 	$(BIN)/python tests/test_golden.py --update
 
 clean:
-	rm -rf $(VENV) $(STAMPS) target
+	rm -rf $(VENV) $(STAMPS) target viewer/node_modules python/spherebody/viewer/page

@@ -13,6 +13,8 @@
                    [--max-radius M] -o SPHERES.json          sphere decomposition + metrics
     spherebody export-mjcf [MODEL] [--level L] -o BODY.xml   MuJoCo model of a body
     spherebody export-urdf [MODEL] [--level L] -o BODY.urdf  URDF of a body
+    spherebody view [MOTION ...] [--env FILE] [--body FILE]   play in the browser (local server)
+    spherebody export-html MOTION ... -o VIEW.html          the same as one self-contained file
     spherebody demo [-o DIR]                pose the default body, write its world spheres
 
 Bad input prints one line, ``spherebody: error: ...``, and exits with status 2.
@@ -30,13 +32,10 @@ import numpy as np
 from ._core import Body, Environment, Error, Motion, Pose, contacts, contacts_over_motion, render, render_svg, write_png
 from .scenes import SAMPLE_COCKPIT
 from ._files import write_atomic
+from .takes import UNITS, UsageError, load_animation as _load_animation, on_body
 
 
 MODES = ("circles", "disks", "exact", "antialiased", "shaded", "outline")
-
-
-class UsageError(Exception):
-    """A command-line value that is not of the expected form."""
 
 
 def _add_body_options(p: argparse.ArgumentParser) -> None:
@@ -307,25 +306,12 @@ def _write_motion(args: argparse.Namespace, anim, path: Path) -> None:
     print(f"wrote {args.output}: {motion.n_frames} frames at {1 / motion.frame_time_s:g} Hz on {body.name} (rig {r.rig})")
 
 
-# Metres per BVH unit for --units (CMU's ASF unit is 0.0254 / 0.45 m; GUIDE §6).
-UNITS = {"m": 1.0, "cm": 0.01, "mm": 0.001, "in": 0.0254, "cmu": 0.0254 / 0.45}
-
-
-def _load_animation(path: Path, asf: str | None, fps: float, *, frames_mismatch_ok: bool = False, units: str = "auto"):
-    """A BVH or ASF/AMC take as an Animation, and the BVH Capture it came from (None for AMC).
-    ``units`` names the BVH's length unit (``auto``: guessed from the rest skeleton)."""
-    from ._core import Animation, Capture
-
-    if path.suffix.lower() == ".amc":
-        if not asf:
-            raise UsageError(f"{path}: an AMC motion needs its skeleton: --asf FILE.asf")
-        if units != "auto":
-            raise UsageError("--units applies to BVH files; an ASF states its own (:units)")
-        return Animation.load_asf_amc(asf, path, fps=fps), None
-    if path.suffix.lower() != ".bvh":
-        raise UsageError(f"{path}: expected a .bvh file, or an .amc file with --asf")
-    capture = Capture.load_bvh(path, frames_mismatch_ok=frames_mismatch_ok)
-    return capture.to_animation(None if units == "auto" else UNITS[units]), capture
+def _take(args: argparse.Namespace, path: Path):
+    """The take in `path` on the body the options give (see takes.on_body)."""
+    return on_body(
+        path, _body(args), asf=args.asf, fps_in=args.fps_in, units=args.units, map_path=args.map,
+        skeleton=args.skeleton, up=args.up, strict=bool(args.model),
+    )
 
 
 def _add_units_option(p: argparse.ArgumentParser) -> None:
@@ -334,11 +320,8 @@ def _add_units_option(p: argparse.ArgumentParser) -> None:
 
 def cmd_animate(args: argparse.Namespace) -> int:
     from .animate import render_video
-    from .retarget import load_map, retarget, skeleton_motion
 
-    body = _body(args)
     motion = Path(args.motion)
-    anim, _ = _load_animation(motion, args.asf, args.fps_in, units=args.units)
     width, height = _size(args.size)
     out = Path(args.output)
     if out.suffix and out.suffix.lower() != ".mp4":
@@ -346,28 +329,21 @@ def cmd_animate(args: argparse.Namespace) -> int:
     if args.slow <= 0:
         raise UsageError(f"--slow {args.slow}: expected > 0")
     _refuse_overwrite_of_input(str(out), [p for p in (args.motion, args.asf, args.model, args.env, args.map) if p])
+    take = _take(args, motion)
+    if take.note:
+        print(take.note)
+    body = take.body
     try:
-        if args.skeleton:
-            body, r = skeleton_motion(anim, up=args.up)
-        else:
-            mapping = load_map(args.map, body) if args.map else None
-            try:
-                r = retarget(body, anim, mapping=mapping)
-            except ValueError as e:
-                if args.model or mapping:
-                    raise
-                print(f"{motion.name}: {e}; drawing the file's own skeleton as spheres (--skeleton)")
-                body, r = skeleton_motion(anim, up=args.up)
         video = render_video(
-            body, r.rotations_wxyz, r.frame_time_s, out, translations=r.translations, mode=args.mode, view=args.view,
+            body, take.rotations_wxyz, take.frame_time_s, out, translations=take.translations, mode=args.mode, view=args.view,
             size=(width, height), environment=_environment(args.env), slow=args.slow, fps=args.fps, contacts=not args.no_contacts,
             progress=sys.stderr.isatty(),
         )
     except ValueError as e:
         raise UsageError(str(e)) from None
-    print(f"{motion.name}: {anim.n_joints} joints, {anim.n_frames} frames; rig {r.rig}, scale {r.scale:.3f}")
-    if r.unmapped_segments:
-        print(f"segments without a joint in the file (follow their parent): {', '.join(r.unmapped_segments)}")
+    print(f"{motion.name}: {take.n_joints_in_file} joints, {take.n_frames_in_file} frames; rig {take.rig}, scale {take.scale:.3f}")
+    if take.unmapped_segments:
+        print(f"segments without a joint in the file (follow their parent): {', '.join(take.unmapped_segments)}")
     print(f"wrote {video.path} ({video.frames} frames at {video.fps:g} fps)")
     if video.contacts_path:
         print(f"wrote {video.contacts_path}")
@@ -522,6 +498,10 @@ def parser() -> argparse.ArgumentParser:
         exp.add_argument("--level", default="full", help="level of detail: full or coarse")
         exp.add_argument("-o", "--output", required=True, help=f"BODY.{ext} to write")
         exp.set_defaults(func=cmd_export, format=fmt)
+
+    from .cli_view import add_parsers as add_view_parsers
+
+    add_view_parsers(sub)
 
     demo = sub.add_parser("demo", help="pose the default body and write its world spheres and a summary")
     demo.add_argument("-o", "--output", default="out/demo", help="output folder (default out/demo)")

@@ -247,6 +247,56 @@ impl PyMotionContacts {
         array(py, rows, &[m, 3])
     }
 
+    /// The listing's rows, one per pair of parts per frame (its deepest sphere pair), for a
+    /// panel synced to time: a dict of arrays `frame`, `line` (index into `lines`, the report's
+    /// own text without the time), `first_frame` (where that pair's run of touching frames
+    /// began), `distance_m`, `sphere_a`, `sphere_b` (−1 for a polygon), and `lines`.
+    fn rows<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        use std::collections::HashMap;
+        let names = self.names();
+        let canon = report::canonical_polygons(&self.env);
+        let (mut frame, mut line, mut first, mut dist, mut sa, mut sb) = (vec![], vec![], vec![], vec![], vec![], vec![]);
+        let mut lines: Vec<String> = Vec::new();
+        let mut line_id: HashMap<String, u32> = HashMap::new();
+        // pair → (last frame seen, first frame of its run)
+        let mut runs: HashMap<report::PairKey, (usize, usize)> = HashMap::new();
+        for (f, cs) in self.frames.iter().enumerate() {
+            for c in report::deepest_per_pair(cs, &canon) {
+                let key = report::pair_key(c, &canon);
+                let start = match runs.get(&key) {
+                    Some(&(last, start)) if last + 1 == f => start,
+                    _ => f,
+                };
+                runs.insert(key, (f, start));
+                let text = report::line(None, c, &names);
+                let next = lines.len() as u32;
+                let id = *line_id.entry(text.clone()).or_insert_with(|| {
+                    lines.push(text);
+                    next
+                });
+                frame.push(f as i64);
+                line.push(id as i64);
+                first.push(start as i64);
+                dist.push(c.distance_m);
+                sa.push(c.a.sphere as i64);
+                sb.push(match &c.b {
+                    Other::Sphere(s) => s.sphere as i64,
+                    Other::Polygon(_) => -1,
+                });
+            }
+        }
+        let m = frame.len();
+        let d = PyDict::new(py);
+        d.set_item("frame", array(py, frame, &[m])?)?;
+        d.set_item("line", array(py, line, &[m])?)?;
+        d.set_item("first_frame", array(py, first, &[m])?)?;
+        d.set_item("distance_m", array(py, dist, &[m])?)?;
+        d.set_item("sphere_a", array(py, sa, &[m])?)?;
+        d.set_item("sphere_b", array(py, sb, &[m])?)?;
+        d.set_item("lines", lines)?;
+        Ok(d)
+    }
+
     /// (N,) number of sphere-level contacts per frame.
     #[getter]
     fn counts<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {

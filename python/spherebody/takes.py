@@ -1,0 +1,96 @@
+"""A take from a file, on a sphere body: the one path from a capture file (BVH, ASF/AMC) or
+the project's motion JSON to the per-frame inputs of ``Body.forward_batch``, shared by
+``animate``, ``view`` and ``export-html``."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ._core import Animation, Body, Capture, Motion, Pose
+
+# Metres per BVH unit for --units (CMU's ASF unit is 0.0254 / 0.45 m; GUIDE §6).
+UNITS = {"m": 1.0, "cm": 0.01, "mm": 0.001, "in": 0.0254, "cmu": 0.0254 / 0.45}
+
+
+class UsageError(Exception):
+    """A command-line value or input file that is not of the expected form."""
+
+
+def load_animation(path: Path, asf: str | None, fps: float, *, frames_mismatch_ok: bool = False, units: str = "auto"):
+    """A BVH or ASF/AMC take as an Animation, and the BVH Capture it came from (None for AMC).
+    ``units`` names the BVH's length unit (``auto``: guessed from the rest skeleton)."""
+    path = Path(path)
+    if path.suffix.lower() == ".amc":
+        if not asf:
+            raise UsageError(f"{path}: an AMC motion needs its skeleton: --asf FILE.asf")
+        if units != "auto":
+            raise UsageError("--units applies to BVH files; an ASF states its own (:units)")
+        return Animation.load_asf_amc(asf, path, fps=fps), None
+    if path.suffix.lower() != ".bvh":
+        raise UsageError(f"{path}: expected a .bvh file, or an .amc file with --asf")
+    capture = Capture.load_bvh(path, frames_mismatch_ok=frames_mismatch_ok)
+    return capture.to_animation(None if units == "auto" else UNITS[units]), capture
+
+
+@dataclass
+class Take:
+    """A motion ready to pose: the body it poses and its per-frame inputs."""
+
+    name: str
+    body: Body
+    rotations_wxyz: np.ndarray
+    translations: np.ndarray | None
+    frame_time_s: float
+    template: Pose | None = None
+    rig: str = "motion"
+    scale: float = 1.0
+    n_joints_in_file: int = 0
+    n_frames_in_file: int = 0
+    unmapped_segments: tuple[str, ...] = ()
+    note: str = ""
+
+
+def on_body(
+    path: str | Path,
+    body: Body,
+    *,
+    asf: str | None = None,
+    fps_in: float = 120.0,
+    units: str = "auto",
+    map_path: str | None = None,
+    skeleton: bool = False,
+    up: str | None = None,
+    strict: bool = False,
+) -> Take:
+    """The take in `path` on `body` (retargeted by a built-in or `map_path` joint map), or on
+    a sphere body built from the file's own skeleton (`skeleton`, or when no map fits and not
+    `strict`). A ``spherebody.motion`` JSON file is read as it is, on `body`."""
+    from .retarget import load_map, retarget, skeleton_motion
+
+    path = Path(path)
+    if path.suffix.lower() == ".json":
+        m = Motion.load(body, path)
+        return Take(path.name, body, m.rotations_wxyz, m.translations, m.frame_time_s, m.template, n_frames_in_file=m.n_frames)
+    anim, _ = load_animation(path, asf, fps_in, units=units)
+    note = ""
+    try:
+        if skeleton:
+            body, r = skeleton_motion(anim, up=up)
+        else:
+            mapping = load_map(map_path, body) if map_path else None
+            try:
+                r = retarget(body, anim, mapping=mapping)
+            except ValueError as e:
+                if strict or mapping:
+                    raise
+                note = f"{path.name}: {e}; drawing the file's own skeleton as spheres (--skeleton)"
+                body, r = skeleton_motion(anim, up=up)
+    except ValueError as e:
+        raise UsageError(str(e)) from None
+    return Take(
+        path.name, body, r.rotations_wxyz, r.translations, r.frame_time_s, None, r.rig, r.scale,
+        anim.n_joints, anim.n_frames, tuple(r.unmapped_segments), note,
+    )

@@ -1,0 +1,319 @@
+"""What the viewer shows, computed by the core: bodies posed over a common timeline, their
+logical windows and reference segments, the contacts of every frame, and the environment.
+Each change (window, reference, a joint at a frame) is recomputed here and sent to the page
+in the wire format (``wire.py``); the page only draws."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .._core import Environment, contacts_over_motion, quat_from_euler
+from ..animate import resample
+from ..rotation import quat_from_matrix
+from ..takes import Take
+from . import wire
+
+DIRECTIONS = ("front", "back", "left", "right", "top", "bottom")
+DIRECTION_COS = 0.642_787_609_686_539_3  # the core's naming threshold, cos 50° (naming.rs)
+POLYGON_COLOR = (0.62, 0.6, 0.56)  # the core's default polygon colour (raster Style)
+# Per-body base colours (sRGB 0..1); left-side segments warmer, right-side cooler.
+BODY_COLORS = [(0.80, 0.72, 0.62), (0.60, 0.72, 0.85), (0.72, 0.82, 0.62), (0.85, 0.65, 0.75), (0.78, 0.78, 0.60)]
+
+
+@dataclass
+class _Body:
+    take: Take
+    name: str
+    offset: np.ndarray
+    rotations: np.ndarray
+    translations: np.ndarray
+    reference: str | None = None
+    placement: np.ndarray | None = None
+    window: list[str] | None = None
+    derived: dict = field(default_factory=dict)
+
+
+def _common_timeline(takes: list[Take]) -> tuple[float, int, list[tuple[np.ndarray, np.ndarray | None]]]:
+    """Every take on the first take's frame time (slerp resampling where rates differ), the
+    shorter ones holding their last frame."""
+    dt = takes[0].frame_time_s
+    series = []
+    for t in takes:
+        q, tr = t.rotations_wxyz, t.translations
+        if abs(t.frame_time_s - dt) > 1e-9:
+            q, tr, _ = resample(q, tr, t.frame_time_s, 1.0 / dt, 1.0)
+        series.append((np.asarray(q, float), None if tr is None else np.asarray(tr, float)))
+    n = max(len(q) for q, _ in series)
+    padded = []
+    for q, tr in series:
+        idx = np.minimum(np.arange(n), len(q) - 1)
+        padded.append((q[idx], None if tr is None else tr[idx]))
+    return dt, n, padded
+
+
+class ViewScene:
+    """Bodies over one timeline. `spacing_m` puts each further body that far to the side
+    (the body's +y, its left) so that several takes are seen side by side."""
+
+    def __init__(self, takes: list[Take], *, environment: Environment | None = None, title: str = "", spacing_m: float = 1.0):
+        if not takes:
+            raise ValueError("nothing to view: give at least one motion")
+        self.environment = environment
+        self.title = title or ", ".join(t.name for t in takes)
+        self.frame_time_s, self.n_frames, series = _common_timeline(takes)
+        names = [t.name for t in takes]
+        self.bodies: list[_Body] = []
+        for i, (t, (q, tr)) in enumerate(zip(takes, series)):
+            tr = np.zeros((self.n_frames, t.body.n_joints, 3)) if tr is None else tr.copy()
+            offset = np.array([0.0, spacing_m * i, 0.0])
+            tr[:, 0] += offset
+            name = t.name if names.count(t.name) == 1 else f"{t.name} #{i + 1}"
+            self.bodies.append(_Body(t, name, offset, q.copy(), tr))
+        for b in self.bodies:
+            self._derive(b)
+
+    # --- computing -------------------------------------------------------------------
+
+    def _template(self, b: _Body):
+        template = (b.take.template or b.take.body.pose()).copy()
+        if b.reference is not None:
+            m = b.placement
+            template.set_reference(b.reference, matrix=m[:3, :3].tolist(), position=m[:3, 3].tolist())
+        return template
+
+    def _pose_frames(self, b: _Body, frames: slice):
+        body = b.take.body
+        template = self._template(b)
+        batch = body.forward_batch(b.rotations[frames], translations=b.translations[frames], template=template)
+        mc = contacts_over_motion(
+            body, b.rotations[frames], translations=b.translations[frames], template=template,
+            env=self.environment, frame_time_s=self.frame_time_s,
+        )
+        return batch, mc
+
+    def _visible(self, b: _Body) -> np.ndarray:
+        body = b.take.body
+        seg = body.spheres("full")["segment"]
+        if b.window is None:
+            return np.ones(len(seg), np.uint8)
+        retained = body.forward(self._template(b), window=b.window).retained
+        return retained[seg].astype(np.uint8)
+
+    def _derive(self, b: _Body) -> None:
+        batch, mc = self._pose_frames(b, slice(None))
+        b.derived = {"centers": batch.spheres[..., :3].astype(np.float32), "rotations": self._quats(batch), "rows": mc.rows(), "pairs": mc.frame_sphere_pairs()}
+        b.derived["visible"] = self._visible(b)
+
+    @staticmethod
+    def _quats(batch) -> np.ndarray:
+        return quat_from_matrix(batch.world_from_segment[..., :3, :3]).astype(np.float32)
+
+    # --- changes from the page -------------------------------------------------------
+
+    def _body(self, i: int) -> _Body:
+        if not (isinstance(i, int) and 0 <= i < len(self.bodies)):
+            raise ValueError(f"body {i!r}: expected 0..{len(self.bodies) - 1}")
+        return self.bodies[i]
+
+    def _frame(self, f) -> int:
+        if not (isinstance(f, int) and 0 <= f < self.n_frames):
+            raise ValueError(f"frame {f!r}: expected 0..{self.n_frames - 1}")
+        return f
+
+    def set_window(self, body: int, segments: list[str] | None) -> None:
+        b = self._body(body)
+        if segments is not None:
+            known = b.take.body.segment_names
+            bad = [s for s in segments if s not in known]
+            if bad or not segments:
+                raise ValueError(f"window {segments!r}: expected segment names from {', '.join(known)}")
+        b.window = list(segments) if segments else None
+        b.derived["visible"] = self._visible(b)
+
+    def set_reference(self, body: int, segment: str | None, frame: int) -> None:
+        """Hold `segment` where it is at `frame`; the rest of the body moves about it (the
+        seed's reference segment). None returns to the take's own placement."""
+        b = self._body(body)
+        frame = self._frame(frame)
+        if segment is None:
+            b.reference = b.placement = None
+        else:
+            names = b.take.body.segment_names
+            if segment not in names:
+                raise ValueError(f"reference '{segment}': expected one of {', '.join(names)}")
+            batch, _ = self._pose_frames(b, slice(frame, frame + 1))
+            b.placement = batch.world_from_segment[0, names.index(segment)]
+            b.reference = segment
+        self._derive(b)
+
+    def joint_euler_deg(self, body: int, frame: int, joint: str) -> list[float]:
+        """The joint's rotation at `frame` as XYZ Euler angles (degrees), for a slider."""
+        from ..rotation import quat_to_matrix
+
+        b = self._body(body)
+        j = self._joint(b, joint)
+        m = quat_to_matrix(b.rotations[self._frame(frame), j])
+        # XYZ intrinsic: R = Rx Ry Rz.
+        y = np.arcsin(np.clip(m[0, 2], -1.0, 1.0))
+        x = np.arctan2(-m[1, 2], m[2, 2])
+        z = np.arctan2(-m[0, 1], m[0, 0])
+        return [float(np.degrees(v)) for v in (x, y, z)]
+
+    def _joint(self, b: _Body, joint: str) -> int:
+        names = b.take.body.joint_names
+        if joint not in names:
+            raise ValueError(f"joint '{joint}': expected one of {', '.join(names)}")
+        return names.index(joint)
+
+    def set_joint(self, body: int, frame: int, joint: str, euler_deg) -> bytes:
+        """Sets a joint's rotation (XYZ Euler, degrees) at one frame and returns the patch
+        for that frame: its spheres, segment orientations and contacts."""
+        b = self._body(body)
+        frame, j = self._frame(frame), self._joint(b, joint)
+        try:
+            e = np.asarray(euler_deg, float)
+        except (TypeError, ValueError):
+            e = np.zeros(0)
+        if e.shape != (3,) or not np.all(np.isfinite(e)):
+            raise ValueError(f"euler_deg {euler_deg!r}: expected three finite numbers")
+        b.rotations[frame, j] = quat_from_euler("XYZ", e, degrees=True)
+        batch, mc = self._pose_frames(b, slice(frame, frame + 1))
+        b.derived["centers"][frame] = batch.spheres[0, :, :3]
+        b.derived["rotations"][frame] = self._quats(batch)[0]
+        rows, pairs = b.derived["rows"], b.derived["pairs"]
+        keep = rows["frame"] != frame
+        new = mc.rows()
+        # The frame's rows replace the old ones (their runs start at this frame).
+        lines = list(rows["lines"])
+        index = {t: k for k, t in enumerate(lines)}
+        remap = np.array([index.setdefault(t, len(index)) for t in new["lines"]], np.int64)
+        lines = sorted(index, key=index.get)
+        merged = {k: np.concatenate([rows[k][keep], (new[k] + frame) if k in ("frame", "first_frame") else (remap[new[k]] if k == "line" else new[k])]) for k in ("frame", "line", "first_frame", "distance_m", "sphere_a", "sphere_b")}
+        order = np.argsort(merged["frame"], kind="stable")
+        b.derived["rows"] = {k: v[order] for k, v in merged.items()} | {"lines": lines}
+        p_new = mc.frame_sphere_pairs()
+        p_new[:, 0] += frame
+        allp = np.concatenate([pairs[pairs[:, 0] != frame], p_new])
+        b.derived["pairs"] = allp[np.argsort(allp[:, 0], kind="stable")]
+        patch = {"body": body, "frame": frame, "joint": joint, "euler_deg": [float(v) for v in e]}
+        return self.encode(patch=patch)
+
+    # --- the wire ----------------------------------------------------------------------
+
+    def encode(self, *, patch: dict | None = None) -> bytes:
+        """The whole scene, or with `patch` only its frame (`patch['frame']`) of one body."""
+        frames = slice(None) if patch is None else slice(patch["frame"], patch["frame"] + 1)
+        n = self.n_frames if patch is None else 1
+        arrays: list[tuple[str, int, np.ndarray]] = []
+        bodies, lines = [], []
+        rows_all, highlight_all = [], []
+        first = 0
+        for i, b in enumerate(self.bodies):
+            body, d = b.take.body, b.derived
+            sp = body.spheres("full")
+            nsph = len(sp["radius"])
+            subparts, sub_index = _index_names(sp["subpart"])
+            _, sub_dir = _index_names(sp["subpart_direction"], DIRECTIONS)
+            segs = body.segment_names
+            bodies.append({
+                "name": b.name, "n_spheres": nsph, "first_sphere": first, "segments": segs,
+                "segment_labels": [_label(s) for s in segs], "joints": body.joint_names, "subparts": subparts,
+                "directions": [[list(body.directions(s)[k]) for k in DIRECTIONS] for s in segs],
+                "reference": b.reference or self._template(b).reference, "window": b.window,
+            })
+            if patch is None or patch["body"] == i:
+                if patch is None:
+                    arrays += [
+                        ("body/radius", i, sp["radius"]), ("body/sphere_segment", i, sp["segment"]),
+                        ("body/sphere_subpart", i, sub_index), ("body/subpart_direction", i, sub_dir),
+                        ("body/color", i, _colors(body, sp["segment"], i)), ("body/visible", i, d["visible"]),
+                    ]
+                arrays += [("body/centers", i, d["centers"][frames]), ("body/rotations", i, d["rotations"][frames])]
+            visible = d["visible"].astype(bool)
+            r = d["rows"]
+            ok = visible[r["sphere_a"]] & ((r["sphere_b"] < 0) | visible[np.maximum(r["sphere_b"], 0)])
+            sel = ok if patch is None else ok & (r["frame"] == patch["frame"])
+            rows_all.append((r["frame"][sel], np.full(sel.sum(), i), r["line"][sel] + len(lines), r["first_frame"][sel], r["distance_m"][sel]))
+            lines += r["lines"]
+            p = d["pairs"]
+            pok = visible[p[:, 1]] & ((p[:, 2] < 0) | visible[np.maximum(p[:, 2], 0)])
+            if patch is not None:
+                pok &= p[:, 0] == patch["frame"]
+            hp = p[pok]
+            hit = hp[:, 2] >= 0
+            highlight_all.append((np.concatenate([hp[:, 0], hp[hit, 0]]), first + np.concatenate([hp[:, 1], hp[hit, 2]])))
+            first += nsph
+        f0 = 0 if patch is None else patch["frame"]
+        fr, bd, ln, ff, dist = (np.concatenate(c) for c in zip(*rows_all))
+        order = np.argsort(fr, kind="stable")
+        if patch is not None:  # only the lines this frame uses
+            used, ln = np.unique(ln, return_inverse=True)
+            lines = [lines[k] for k in used]
+        arrays += [
+            ("contacts/frame_start", -1, _starts(fr[order] - f0, n)), ("contacts/body", -1, bd[order]),
+            ("contacts/line", -1, ln[order]), ("contacts/first_frame", -1, ff[order]), ("contacts/distance_m", -1, dist[order]),
+        ]
+        hf, hs = (np.concatenate(c) for c in zip(*highlight_all))
+        key = np.lexsort((hs, hf))
+        hf, hs = hf[key], hs[key]
+        dup = np.r_[False, (hf[1:] == hf[:-1]) & (hs[1:] == hs[:-1])]
+        hf, hs = hf[~dup], hs[~dup]
+        arrays += [("highlight/frame_start", -1, _starts(hf - f0, n)), ("highlight/sphere", -1, hs)]
+        polygons = []
+        if patch is None:
+            polygons, env_arrays = self._environment_arrays()
+            arrays += env_arrays
+        header = {
+            "kind": "scene" if patch is None else "patch", "title": self.title, "frame_time_s": self.frame_time_s,
+            "n_frames": self.n_frames, "direction_cos": DIRECTION_COS, "direction_names": list(DIRECTIONS),
+            "bodies": bodies, "polygons": polygons, "contact_lines": lines, "patch": patch,
+        }
+        return wire.encode(header, arrays)
+
+    def _environment_arrays(self):
+        if self.environment is None or len(self.environment) == 0:
+            z = np.zeros((0, 3))
+            return [], [("env/vertices", -1, z), ("env/polygon_start", -1, np.zeros(1)), ("env/color", -1, np.zeros((0, 3)))]
+        verts = self.environment.vertices()
+        spec = json.loads(self.environment.to_json())["polygons"]
+        colors = np.array([p.get("color", POLYGON_COLOR) for p in spec], float)
+        starts = np.r_[0, np.cumsum([len(v) for v in verts])]
+        polygons = [{"name": n} for n in self.environment.names]
+        return polygons, [
+            ("env/vertices", -1, np.concatenate(verts)), ("env/polygon_start", -1, starts),
+            ("env/color", -1, np.round(colors * 255)),
+        ]
+
+
+def _index_names(names: list, table=None) -> tuple[list[str], np.ndarray]:
+    """Optional names as indices into `table` (default: their sorted distinct values), −1 for None."""
+    arr = np.array(names, dtype=object)
+    named = arr != None  # noqa: E711 (element-wise)
+    table = sorted(set(arr[named])) if table is None else list(table)
+    index = np.full(len(arr), -1, np.int64)
+    if named.any():
+        keys = np.array(table, dtype=object)
+        order = np.argsort(keys)
+        index[named] = order[np.searchsorted(keys[order], arr[named])]
+    return table, index
+
+
+def _starts(frames: np.ndarray, n: int) -> np.ndarray:
+    """CSR offsets of rows sorted by frame: rows of frame f are starts[f]..starts[f+1]."""
+    return np.searchsorted(frames, np.arange(n + 1), side="left")
+
+
+def _label(segment: str) -> str:
+    from .._core import display_name
+
+    return display_name(segment)
+
+
+def _colors(body, sphere_segment: np.ndarray, index: int) -> np.ndarray:
+    base = np.array(BODY_COLORS[index % len(BODY_COLORS)])
+    names = body.segment_names
+    tint = np.array([[1.08, 0.97, 0.92] if n.startswith("l_") else [0.92, 0.97, 1.08] if n.startswith("r_") else [1.0, 1.0, 1.0] for n in names])
+    return np.round(np.clip(base * tint[sphere_segment], 0, 1) * 255)

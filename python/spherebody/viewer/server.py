@@ -1,0 +1,228 @@
+"""The viewer's local server: the page, its assets and a small JSON/binary API over the
+core. Bound to 127.0.0.1 on a free port by default; every request must carry the random
+token the printed URL holds (query ``token``, header ``X-Spherebody-Token`` or the cookie the
+page gets), and a Host of this machine (no DNS rebinding). Only the built page's files are
+served; request bodies are capped."""
+
+from __future__ import annotations
+
+import hmac
+import json
+import secrets
+import tempfile
+import threading
+from http import HTTPStatus
+from http.cookies import SimpleCookie
+from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
+from pathlib import Path
+from urllib.parse import parse_qs, unquote, urlsplit
+
+from .page import index_html, page_dir
+from .scene import ViewScene
+
+MAX_BODY = 64 * 1024  # bytes of JSON a request may send
+MAX_VIDEO_PIXELS = 1920 * 1080
+COOKIE = "spherebody_token"
+_TYPES = {".js": "text/javascript; charset=utf-8", ".css": "text/css; charset=utf-8", ".html": "text/html; charset=utf-8", ".png": "image/png", ".svg": "image/svg+xml"}
+
+
+class Refused(Exception):
+    def __init__(self, status: HTTPStatus, message: str):
+        super().__init__(message)
+        self.status = status
+
+
+class ViewServer:
+    """Serves `scene` until `close()`; `url` opens the page."""
+
+    def __init__(self, scene: ViewScene, *, host: str = "127.0.0.1", port: int = 0, token: str | None = None):
+        self.scene = scene
+        self.token = token or secrets.token_urlsafe(24)
+        self.lock = threading.Lock()  # one change of the scene at a time
+        handler = type("Handler", (_Handler,), {"server_state": self})
+        self.httpd = ThreadingHTTPServer((host, port), handler)
+        self.httpd.daemon_threads = True
+        self.host, self.port = self.httpd.server_address[:2]
+        self.thread: threading.Thread | None = None
+
+    @property
+    def url(self) -> str:
+        host = f"[{self.host}]" if ":" in str(self.host) else self.host
+        return f"http://{host}:{self.port}/?token={self.token}"
+
+    def start(self) -> "ViewServer":
+        self.thread = threading.Thread(target=self.httpd.serve_forever, name="spherebody-view", daemon=True)
+        self.thread.start()
+        return self
+
+    def serve_forever(self) -> None:
+        self.httpd.serve_forever()
+
+    def close(self) -> None:
+        self.httpd.shutdown()
+        self.httpd.server_close()
+
+    def __enter__(self):
+        return self.start()
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+class _Handler(BaseHTTPRequestHandler):
+    server_state: ViewServer
+    protocol_version = "HTTP/1.1"
+
+    def log_message(self, format, *args):  # quiet: the CLI prints the URL, not each request
+        pass
+
+    # --- checks ------------------------------------------------------------------------
+
+    def _authorised(self, query: dict) -> bool:
+        want = self.server_state.token.encode()
+        given = [*(query.get("token") or []), self.headers.get("X-Spherebody-Token") or ""]
+        cookie = SimpleCookie(self.headers.get("Cookie") or "")
+        if COOKIE in cookie:
+            given.append(cookie[COOKIE].value)
+        return any(hmac.compare_digest(g.encode(), want) for g in given if g)
+
+    def _host_ok(self) -> bool:
+        host = (self.headers.get("Host") or "").rsplit(":", 1)[0].strip("[]").lower()
+        return host in {"127.0.0.1", "localhost", "::1", str(self.server_state.host).lower()}
+
+    def _guard(self) -> tuple[str, dict]:
+        parts = urlsplit(self.path)
+        query = parse_qs(parts.query)
+        if not self._host_ok():
+            raise Refused(HTTPStatus.FORBIDDEN, "unexpected Host header")
+        if not self._authorised(query):
+            raise Refused(HTTPStatus.FORBIDDEN, "missing or wrong token: open the URL spherebody printed")
+        return parts.path, query
+
+    def _body(self) -> dict:
+        try:
+            length = int(self.headers.get("Content-Length") or 0)
+        except ValueError:
+            raise Refused(HTTPStatus.BAD_REQUEST, "Content-Length: expected a number") from None
+        if length > MAX_BODY:
+            raise Refused(HTTPStatus.REQUEST_ENTITY_TOO_LARGE, f"request body of {length} bytes: at most {MAX_BODY}")
+        if length < 0:
+            raise Refused(HTTPStatus.BAD_REQUEST, "Content-Length: expected a number >= 0")
+        raw = self.rfile.read(length)
+        try:
+            body = json.loads(raw or b"{}")
+        except (json.JSONDecodeError, UnicodeDecodeError) as e:
+            raise Refused(HTTPStatus.BAD_REQUEST, f"request body: not JSON: {e}") from None
+        if not isinstance(body, dict):
+            raise Refused(HTTPStatus.BAD_REQUEST, "request body: expected a JSON object")
+        return body
+
+    # --- replies -----------------------------------------------------------------------
+
+    def _send(self, status: HTTPStatus, data: bytes, ctype: str, extra: dict | None = None) -> None:
+        self.send_response(status)
+        self.send_header("Content-Type", ctype)
+        self.send_header("Content-Length", str(len(data)))
+        self.send_header("Cache-Control", "no-store")
+        self.send_header("X-Content-Type-Options", "nosniff")
+        for k, v in (extra or {}).items():
+            self.send_header(k, v)
+        self.end_headers()
+        if self.command != "HEAD":
+            self.wfile.write(data)
+
+    def _error(self, status: HTTPStatus, message: str) -> None:
+        self._send(status, json.dumps({"error": message}).encode(), "application/json")
+
+    def _run(self, fn) -> None:
+        try:
+            fn()
+        except Refused as e:
+            self._error(e.status, str(e))
+        except (ValueError, KeyError, TypeError) as e:
+            self._error(HTTPStatus.BAD_REQUEST, str(e))
+        except (BrokenPipeError, ConnectionResetError):
+            pass
+
+    def do_GET(self):
+        self._run(self._get)
+
+    def do_HEAD(self):
+        self._run(self._get)
+
+    def do_POST(self):
+        self._run(self._post)
+
+    def _get(self) -> None:
+        path, query = self._guard()
+        state = self.server_state
+        if path in ("/", "/index.html"):
+            cookie = f"{COOKIE}={state.token}; HttpOnly; SameSite=Strict; Path=/"
+            self._send(HTTPStatus.OK, index_html().encode(), _TYPES[".html"], {"Set-Cookie": cookie})
+        elif path == "/api/scene":
+            with state.lock:
+                data = state.scene.encode()
+            self._send(HTTPStatus.OK, data, "application/octet-stream")
+        elif path.startswith("/assets/"):
+            self._asset(path)
+        else:
+            raise Refused(HTTPStatus.NOT_FOUND, f"{path}: not found")
+
+    def _asset(self, path: str) -> None:
+        """Only files of the built page's assets folder: the name is resolved and must stay
+        inside it (no '..', no links out, no absolute paths)."""
+        name = unquote(path[len("/assets/"):])
+        if not name or "\\" in name or "\0" in name:
+            raise Refused(HTTPStatus.NOT_FOUND, f"{path}: not found")
+        root = Path(str(page_dir().joinpath("assets"))).resolve()
+        target = (root / name).resolve()
+        if not target.is_relative_to(root) or not target.is_file():
+            raise Refused(HTTPStatus.NOT_FOUND, f"{path}: not found")
+        self._send(HTTPStatus.OK, target.read_bytes(), _TYPES.get(target.suffix, "application/octet-stream"))
+
+    def _post(self) -> None:
+        path, _ = self._guard()
+        body = self._body()
+        scene = self.server_state.scene
+        with self.server_state.lock:
+            if path == "/api/window":
+                scene.set_window(body.get("body", 0), body.get("segments"))
+                data = scene.encode()
+            elif path == "/api/reference":
+                scene.set_reference(body.get("body", 0), body.get("segment"), body.get("frame", 0))
+                data = scene.encode()
+            elif path == "/api/joint":
+                data = scene.set_joint(body.get("body", 0), body.get("frame", 0), body.get("joint", ""), body.get("euler_deg"))
+            elif path == "/api/joint-angles":
+                angles = scene.joint_euler_deg(body.get("body", 0), body.get("frame", 0), body.get("joint", ""))
+                return self._send(HTTPStatus.OK, json.dumps({"euler_deg": angles}).encode(), "application/json")
+            elif path == "/api/video":
+                return self._video(body)
+            else:
+                raise Refused(HTTPStatus.NOT_FOUND, f"{path}: not found")
+        self._send(HTTPStatus.OK, data, "application/octet-stream")
+
+    def _video(self, body: dict) -> None:
+        """The current view as H.264, through the animate path (``render_video``)."""
+        from .._core import Camera
+        from ..animate import render_video
+
+        scene = self.server_state.scene
+        width, height = int(body.get("width", 640)), int(body.get("height", 480))
+        if not (2 <= width and 2 <= height and width * height <= MAX_VIDEO_PIXELS):
+            raise ValueError(f"video size {width}x{height}: expected at most {MAX_VIDEO_PIXELS} pixels")
+        width, height = width // 2 * 2, height // 2 * 2
+        cam = body.get("camera") or {}
+        camera = Camera.look_at(
+            cam["eye"], cam["target"], up=cam.get("up", (0.0, 0.0, 1.0)), width=width, height=height,
+            fov_deg=cam.get("fov_deg"), ortho_height_m=cam.get("ortho_height_m"),
+        )
+        b = scene._body(body.get("body", 0))
+        with tempfile.TemporaryDirectory() as tmp:
+            out = Path(tmp) / "view.mp4"
+            render_video(
+                b.take.body, b.rotations, scene.frame_time_s, out, translations=b.translations, camera=camera,
+                mode=str(body.get("mode", "shaded")), environment=scene.environment, progress=False,
+            )
+            data = out.read_bytes()
+        self._send(HTTPStatus.OK, data, "video/mp4", {"Content-Disposition": 'attachment; filename="spherebody.mp4"'})

@@ -1,0 +1,217 @@
+// The bar (play, step, scrub, speed, loop), the keys, and the side panel: contacts of the
+// frame, looks and views, logical window, reference segment, a joint's angles, exports.
+
+import type { App } from "./main";
+import type { Look } from "./spheres";
+import type { Preset } from "./view3d";
+
+const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
+
+function options(select: HTMLSelectElement, values: string[], labels: string[] = values): void {
+  select.replaceChildren(...values.map((v, i) => new Option(labels[i], v)));
+}
+
+export class Controls {
+  private readonly scrub = $<HTMLInputElement>("scrub");
+  private readonly play = $<HTMLButtonElement>("play");
+  private jointBusy = false;
+  private jointQueued: number[] | null = null;
+
+  constructor(private readonly app: App) {
+    const t = () => app.timeline;
+    $("home").onclick = () => this.seek(t().home());
+    $("end").onclick = () => this.seek(t().end());
+    $("back").onclick = () => this.seek(t().step(-1));
+    $("fwd").onclick = () => this.seek(t().step(1));
+    this.play.onclick = () => this.togglePlay();
+    this.scrub.oninput = () => this.seek(t().seek(Number(this.scrub.value)));
+    $<HTMLSelectElement>("speed").onchange = (e) => (t().speed = Number((e.target as HTMLSelectElement).value));
+    $<HTMLInputElement>("loop").onchange = (e) => (t().loop = (e.target as HTMLInputElement).checked);
+    window.addEventListener("keydown", (e) => this.key(e));
+    $<HTMLSelectElement>("mode").onchange = (e) => app.view.setLook((e.target as HTMLSelectElement).value as Look);
+    document.querySelectorAll<HTMLButtonElement>("[data-view]").forEach((b) => (b.onclick = () => app.view.preset(b.dataset.view as Preset)));
+    $("projection").onclick = (e) => {
+      const ortho = app.view.toggleProjection();
+      (e.target as HTMLButtonElement).textContent = ortho ? "perspective" : "orthographic";
+    };
+    $("contacts").onclick = (e) => {
+      const li = (e.target as HTMLElement).closest("li");
+      if (li?.dataset.first) this.seek(t().seek(Number(li.dataset.first)));
+    };
+    $<HTMLSelectElement>("body").onchange = () => this.refresh();
+    $("window-apply").onclick = () => {
+      const segs = [...$<HTMLSelectElement>("window").selectedOptions].map((o) => o.value);
+      this.change("window", { body: this.body(), segments: segs.length ? segs : null });
+    };
+    $("window-all").onclick = () => this.change("window", { body: this.body(), segments: null });
+    $<HTMLSelectElement>("reference").onchange = (e) =>
+      this.change("reference", { body: this.body(), segment: (e.target as HTMLSelectElement).value, frame: t().frame });
+    $<HTMLSelectElement>("joint").onchange = () => this.loadJoint();
+    $("screenshot").onclick = () => this.screenshot();
+    $("video").onclick = () => this.video();
+    if (!app.api)
+      for (const id of ["window", "window-apply", "window-all", "reference", "joint", "video"]) {
+        $<HTMLButtonElement>(id).disabled = true;
+        $(id).title = "needs the server: run spherebody view";
+      }
+    this.refresh();
+  }
+
+  private body(): number {
+    return Number($<HTMLSelectElement>("body").value || 0);
+  }
+
+  /** Refills the controls that depend on the scene (after a load). */
+  refresh(): void {
+    const d = this.app.data;
+    this.scrub.max = String(d.nFrames - 1);
+    const bodySel = $<HTMLSelectElement>("body");
+    const keep = bodySel.value;
+    options(bodySel, d.bodies.map((_, i) => String(i)), d.bodies.map((b) => b.name));
+    if (keep && Number(keep) < d.bodies.length) bodySel.value = keep;
+    const b = d.bodies[this.body()];
+    options($("window"), b.segments, b.segment_labels);
+    for (const o of $<HTMLSelectElement>("window").options) o.selected = !!b.window?.includes(o.value);
+    options($("reference"), b.segments, b.segment_labels);
+    $<HTMLSelectElement>("reference").value = b.reference;
+    const joint = $<HTMLSelectElement>("joint");
+    const j = joint.value;
+    options(joint, ["", ...b.joints], ["(choose)", ...b.joints]);
+    if (b.joints.includes(j)) joint.value = j;
+    this.frameChanged(this.app.timeline.frame);
+  }
+
+  frameChanged(f: number): void {
+    const t = this.app.timeline;
+    this.scrub.value = String(f);
+    $("time").textContent = t.label();
+    this.play.textContent = t.playing ? "⏸" : "▶";
+    const rows = this.app.data.contactsAt(f);
+    const multi = this.app.data.bodies.length > 1;
+    $("contacts").replaceChildren(
+      ...rows.map((r) => {
+        const li = document.createElement("li");
+        li.textContent = (multi ? `${this.app.data.bodies[r.body].name}: ` : "") + r.text;
+        li.dataset.first = String(r.firstFrame);
+        li.title = `since frame ${r.firstFrame + 1}; click to go there`;
+        if (r.distanceM < 0) li.className = "overlap";
+        return li;
+      }),
+    );
+    if (!rows.length) $("contacts").textContent = "";
+  }
+
+  private seek(f: number): void {
+    this.app.dirty = true;
+    this.frameChanged(f);
+    if ($<HTMLSelectElement>("joint").value && !this.app.timeline.playing) this.loadJoint();
+  }
+
+  private togglePlay(): void {
+    this.app.timeline.toggle();
+    this.frameChanged(this.app.timeline.frame);
+  }
+
+  private key(e: KeyboardEvent): void {
+    if ((e.target as HTMLElement).tagName === "SELECT" || (e.target as HTMLElement).tagName === "INPUT" && e.key !== " ") return;
+    const t = this.app.timeline;
+    const n = e.shiftKey ? t.framesPerSecond : 1;
+    const act: Record<string, () => void> = {
+      " ": () => this.togglePlay(),
+      ArrowLeft: () => this.seek(t.step(-n)),
+      ArrowRight: () => this.seek(t.step(n)),
+      Home: () => this.seek(t.home()),
+      End: () => this.seek(t.end()),
+    };
+    if (act[e.key]) {
+      e.preventDefault();
+      act[e.key]();
+    }
+  }
+
+  private status(text: string): void {
+    $("status").textContent = text;
+  }
+
+  private async change(what: string, body: unknown): Promise<void> {
+    if (!this.app.api) return;
+    try {
+      this.status(`${what}…`);
+      const r = await this.app.api.post(what, body);
+      this.app.load(await r.arrayBuffer(), true);
+      this.status("");
+    } catch (e) {
+      this.status(`${what}: ${e instanceof Error ? e.message : e}`);
+    }
+  }
+
+  private async loadJoint(): Promise<void> {
+    const joint = $<HTMLSelectElement>("joint").value;
+    const host = $("sliders");
+    if (!joint || !this.app.api) return void host.replaceChildren();
+    try {
+      const r = await this.app.api.post("joint-angles", { body: this.body(), frame: this.app.timeline.frame, joint });
+      const angles: number[] = (await r.json()).euler_deg;
+      host.replaceChildren(
+        ...["x", "y", "z"].map((axis, k) => {
+          const row = document.createElement("div");
+          row.className = "row";
+          const input = Object.assign(document.createElement("input"), { type: "range", min: "-180", max: "180", step: "1", className: "slider" });
+          input.value = String(Math.round(angles[k]));
+          input.dataset.axis = axis;
+          input.oninput = () => this.sendJoint();
+          row.append(Object.assign(document.createElement("label"), { textContent: `${axis} (deg)` }), input);
+          return row;
+        }),
+      );
+    } catch (e) {
+      this.status(`joint: ${e instanceof Error ? e.message : e}`);
+    }
+  }
+
+  private async sendJoint(): Promise<void> {
+    const values = [...document.querySelectorAll<HTMLInputElement>("#sliders input")].map((i) => Number(i.value));
+    if (this.jointBusy) return void (this.jointQueued = values);
+    this.jointBusy = true;
+    try {
+      let next: number[] | null = values;
+      while (next) {
+        this.jointQueued = null;
+        const body = { body: this.body(), frame: this.app.timeline.frame, joint: $<HTMLSelectElement>("joint").value, euler_deg: next };
+        const r = await this.app.api!.post("joint", body);
+        this.app.applyPatch(await r.arrayBuffer());
+        next = this.jointQueued;
+      }
+    } catch (e) {
+      this.status(`joint: ${e instanceof Error ? e.message : e}`);
+    } finally {
+      this.jointBusy = false;
+    }
+  }
+
+  private screenshot(): void {
+    this.app.view.render(); // read back in the same task as the draw
+    const a = document.createElement("a");
+    a.href = this.app.view.renderer.domElement.toDataURL("image/png");
+    a.download = `spherebody-frame-${this.app.timeline.frame + 1}.png`;
+    a.click();
+  }
+
+  private async video(): Promise<void> {
+    if (!this.app.api) return;
+    const canvas = this.app.view.renderer.domElement;
+    const even = (v: number) => Math.max(2, Math.floor(v / 2) * 2);
+    const body = { camera: this.app.view.cameraSpec(), mode: $<HTMLSelectElement>("mode").value, width: even(canvas.width), height: even(canvas.height), body: this.body() };
+    try {
+      this.status("rendering video…");
+      const blob = await (await this.app.api.post("video", body)).blob();
+      const a = document.createElement("a");
+      a.href = URL.createObjectURL(blob);
+      a.download = "spherebody.mp4";
+      a.click();
+      this.status(`video: ${(blob.size / 1e6).toFixed(1)} MB`);
+    } catch (e) {
+      this.status(`video: ${e instanceof Error ? e.message : e}`);
+    }
+  }
+}

@@ -1,0 +1,162 @@
+// Every sphere of every body as one instanced, camera-facing quad whose fragments are
+// resolved by an exact ray–sphere test (orthographic or perspective), writing the true depth
+// of the sphere surface: exactly round, correct where spheres interpenetrate, one draw call.
+
+import * as THREE from "three";
+
+export type Look = "shaded" | "disks" | "circles";
+const LOOKS: Record<Look, number> = { shaded: 0, disks: 1, circles: 2 };
+
+// Per-instance state bits.
+export const VISIBLE = 1, HIGHLIGHT = 2, SELECTED = 4;
+
+const vertexShader = /* glsl */ `
+in vec3 center;
+in float radius;
+in vec3 color;
+in float state;
+uniform bool orthographic;
+out vec3 vCenter;
+out float vRadius;
+out vec3 vColor;
+out float vState;
+out vec3 vPos;
+void main() {
+  vState = state;
+  if (mod(state, 2.0) < 0.5) { gl_Position = vec4(2.0, 2.0, 2.0, 1.0); return; }
+  vec4 c = modelViewMatrix * vec4(center, 1.0);
+  vCenter = c.xyz; vRadius = radius; vColor = color;
+  vec3 p;
+  if (orthographic) {
+    p = c.xyz + vec3(position.xy * radius, radius);
+  } else {
+    float d = length(c.xyz);
+    if (d <= radius * 1.0001) { gl_Position = vec4(2.0, 2.0, 2.0, 1.0); return; }
+    vec3 w = -c.xyz / d;
+    vec3 a = abs(w.y) < 0.99 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0);
+    vec3 u = normalize(cross(a, w));
+    vec3 v = cross(w, u);
+    // The plane through the centre across the line of sight cuts the tangent cone in a
+    // circle of radius d tan(asin(r / d)): a quad of that half-size covers the outline.
+    float s = d * radius / sqrt(d * d - radius * radius);
+    p = c.xyz + (u * position.x + v * position.y) * s;
+  }
+  vPos = p;
+  gl_Position = projectionMatrix * vec4(p, 1.0);
+}`;
+
+const fragmentShader = /* glsl */ `
+uniform mat4 projectionMatrix;
+uniform bool orthographic;
+uniform int look;
+uniform vec2 cue; // view-space distances at which depth cueing is brightest and dimmest
+uniform vec3 highlightColor;
+uniform vec3 selectedColor;
+uniform vec3 lightDir; // view space, towards the light
+in vec3 vCenter;
+in float vRadius;
+in vec3 vColor;
+in float vState;
+in vec3 vPos;
+out vec4 outColor;
+float cueAt(float dist) { return mix(1.0, 0.35, clamp((dist - cue.x) / max(cue.y - cue.x, 1e-6), 0.0, 1.0)); }
+void main() {
+  vec3 ro = orthographic ? vec3(vPos.xy, 0.0) : vec3(0.0);
+  vec3 rd = orthographic ? vec3(0.0, 0.0, -1.0) : normalize(vPos);
+  vec3 oc = ro - vCenter;
+  float b = dot(oc, rd);
+  float c = dot(oc, oc) - vRadius * vRadius;
+  float h = b * b - c;
+  if (h < 0.0) discard;
+  float t = -b - sqrt(h);
+  vec3 hit = ro + t * rd;
+  vec3 n = (hit - vCenter) / vRadius;
+  vec4 clip = projectionMatrix * vec4(hit, 1.0);
+  gl_FragDepth = 0.5 * (clip.z / clip.w) + 0.5;
+  bool highlighted = mod(floor(vState / 2.0), 2.0) > 0.5;
+  bool selected = mod(floor(vState / 4.0), 2.0) > 0.5;
+  vec3 base = selected ? selectedColor : highlighted ? highlightColor : vColor;
+  if (look == 2) {
+    // circles: the outline only, no hidden-surface removal (the seed's line drawing)
+    float miss = sqrt(max(dot(oc, oc) - b * b, 0.0)); // ray's closest approach to the centre
+    float w = fwidth(miss) * 1.5;
+    if (vRadius - miss > w) discard;
+    float k = cueAt(length(vCenter));
+    outColor = vec4((highlighted || selected ? base : vec3(1.0)) * k, 1.0);
+    return;
+  }
+  float k = cueAt(length(hit));
+  if (look == 1) {
+    outColor = vec4(highlighted || selected ? base * k : vec3(k), 1.0);
+    return;
+  }
+  float diffuse = max(dot(n, lightDir), 0.0);
+  vec3 hv = normalize(lightDir - rd);
+  float spec = pow(max(dot(n, hv), 0.0), 40.0) * 0.25;
+  outColor = vec4(base * (0.28 + 0.72 * diffuse) + vec3(spec), 1.0);
+}`;
+
+export class SphereLayer {
+  readonly mesh: THREE.Mesh;
+  readonly centers: Float32Array;
+  readonly states: Float32Array;
+  private readonly material: THREE.ShaderMaterial;
+  private readonly centerAttr: THREE.InstancedBufferAttribute;
+  private readonly stateAttr: THREE.InstancedBufferAttribute;
+
+  constructor(
+    readonly radius: Float32Array,
+    colors: Uint8Array,
+  ) {
+    const n = radius.length;
+    const quad = new THREE.PlaneGeometry(2, 2);
+    const g = new THREE.InstancedBufferGeometry();
+    g.index = quad.index;
+    g.setAttribute("position", quad.getAttribute("position"));
+    this.centers = new Float32Array(3 * n);
+    this.states = new Float32Array(n).fill(VISIBLE);
+    this.centerAttr = new THREE.InstancedBufferAttribute(this.centers, 3).setUsage(THREE.DynamicDrawUsage);
+    this.stateAttr = new THREE.InstancedBufferAttribute(this.states, 1).setUsage(THREE.DynamicDrawUsage);
+    g.setAttribute("center", this.centerAttr);
+    g.setAttribute("radius", new THREE.InstancedBufferAttribute(radius, 1));
+    g.setAttribute("color", new THREE.InstancedBufferAttribute(colors, 3, true));
+    g.setAttribute("state", this.stateAttr);
+    g.instanceCount = n;
+    this.material = new THREE.ShaderMaterial({
+      glslVersion: THREE.GLSL3,
+      vertexShader,
+      fragmentShader,
+      uniforms: {
+        orthographic: { value: false },
+        look: { value: 0 },
+        cue: { value: new THREE.Vector2(1, 5) },
+        highlightColor: { value: new THREE.Color(1.0, 0.25, 0.15) },
+        selectedColor: { value: new THREE.Color(1.0, 0.85, 0.2) },
+        lightDir: { value: new THREE.Vector3(0.4, 0.6, 0.7).normalize() },
+      },
+    });
+    this.mesh = new THREE.Mesh(g, this.material);
+    this.mesh.frustumCulled = false;
+  }
+
+  setLook(look: Look): void {
+    this.material.uniforms.look.value = LOOKS[look];
+    const lines = look === "circles";
+    this.material.depthTest = !lines;
+    this.material.depthWrite = !lines;
+    this.material.blending = lines ? THREE.AdditiveBlending : THREE.NormalBlending;
+    this.material.transparent = lines;
+    this.material.needsUpdate = true;
+  }
+
+  setCamera(camera: THREE.Camera, cueNear: number, cueFar: number): void {
+    this.material.uniforms.orthographic.value = (camera as THREE.OrthographicCamera).isOrthographicCamera === true;
+    this.material.uniforms.cue.value.set(cueNear, cueFar);
+  }
+
+  /** Marks the sphere data changed (after writing `centers` / `states`). */
+  commit(): void {
+    this.centerAttr.needsUpdate = true;
+    this.stateAttr.needsUpdate = true;
+  }
+}

@@ -1,0 +1,135 @@
+// The 3D view: renderer, the two cameras (perspective / orthographic) under one orbit
+// control, preset views, the sphere layer and the environment.
+
+import * as THREE from "three";
+import { OrbitControls } from "three/examples/jsm/controls/OrbitControls.js";
+import { SphereLayer } from "./spheres";
+import type { Look } from "./spheres";
+import { environmentMeshes } from "./environment";
+import type { SceneData } from "./scene_data";
+
+export type Preset = "front" | "side" | "top";
+
+export class View3D {
+  readonly renderer: THREE.WebGLRenderer;
+  readonly scene = new THREE.Scene();
+  readonly perspective = new THREE.PerspectiveCamera(35, 1, 0.01, 200);
+  readonly orthographic = new THREE.OrthographicCamera(-1, 1, 1, -1, 0.01, 200);
+  camera: THREE.PerspectiveCamera | THREE.OrthographicCamera = this.perspective;
+  readonly controls: OrbitControls;
+  layer: SphereLayer | null = null;
+  private env: THREE.Group | null = null;
+  private centre = new THREE.Vector3();
+  private size = 1;
+
+  constructor(readonly host: HTMLElement) {
+    this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: false });
+    this.renderer.setPixelRatio(window.devicePixelRatio);
+    this.renderer.setClearColor(0x111111);
+    host.appendChild(this.renderer.domElement);
+    for (const c of [this.perspective, this.orthographic]) c.up.set(0, 0, 1);
+    this.controls = new OrbitControls(this.camera, this.renderer.domElement);
+    this.scene.add(new THREE.HemisphereLight(0xffffff, 0x444444, 1.6));
+    const sun = new THREE.DirectionalLight(0xffffff, 1.4);
+    sun.position.set(2, 1.5, 4);
+    this.scene.add(sun);
+    new ResizeObserver(() => this.resize()).observe(host);
+    this.resize();
+  }
+
+  setData(data: SceneData, keepCamera: boolean): void {
+    if (this.layer) {
+      this.scene.remove(this.layer.mesh);
+      this.layer.mesh.geometry.dispose();
+    }
+    this.layer = new SphereLayer(data.radius, data.colors);
+    this.scene.add(this.layer.mesh);
+    if (this.env) this.scene.remove(this.env);
+    this.env = environmentMeshes(data.env.vertices, data.env.starts, data.env.colors, data.env.names);
+    this.scene.add(this.env);
+    const [lo, hi] = data.bounds();
+    this.centre.set((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2);
+    this.size = Math.max(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 0.5);
+    if (!keepCamera) this.preset("front");
+  }
+
+  setLook(look: Look): void {
+    this.layer?.setLook(look);
+    if (this.env) this.env.visible = look !== "circles";
+  }
+
+  preset(p: Preset): void {
+    const d = this.size * 2.2;
+    const offsets: Record<Preset, [number, number, number]> = { front: [d, 0.0001, 0], side: [0.0001, d, 0], top: [0.0001, 0, d] };
+    const o = offsets[p];
+    this.camera.position.set(this.centre.x + o[0], this.centre.y + o[1], this.centre.z + o[2]);
+    this.controls.target.copy(this.centre);
+    this.fitOrthographic();
+    this.controls.update();
+  }
+
+  toggleProjection(): boolean {
+    const next = this.camera === this.perspective ? this.orthographic : this.perspective;
+    next.position.copy(this.camera.position);
+    next.quaternion.copy(this.camera.quaternion);
+    this.camera = next;
+    this.controls.object = next;
+    this.fitOrthographic();
+    this.controls.update();
+    return next === this.orthographic;
+  }
+
+  /** The orthographic frustum that shows at the target what the perspective camera shows. */
+  private fitOrthographic(): void {
+    const dist = this.camera.position.distanceTo(this.controls.target);
+    const h = 2 * dist * Math.tan(THREE.MathUtils.degToRad(this.perspective.fov / 2));
+    const aspect = this.perspective.aspect;
+    Object.assign(this.orthographic, { left: (-h * aspect) / 2, right: (h * aspect) / 2, top: h / 2, bottom: -h / 2 });
+    this.orthographic.updateProjectionMatrix();
+  }
+
+  resize(): void {
+    const w = Math.max(1, this.host.clientWidth), h = Math.max(1, this.host.clientHeight);
+    this.renderer.setSize(w, h, false);
+    this.perspective.aspect = w / h;
+    this.perspective.updateProjectionMatrix();
+    this.fitOrthographic();
+  }
+
+  render(): void {
+    this.controls.update();
+    if (this.camera === this.orthographic) this.orthographic.zoom = 1;
+    this.camera.updateMatrixWorld();
+    const dist = this.camera.position.distanceTo(this.centre);
+    const r = this.size * 0.75;
+    this.layer?.setCamera(this.camera, Math.max(0.01, dist - r), dist + r);
+    this.renderer.render(this.scene, this.camera);
+  }
+
+  /** The ray through client pixel (x, y) of the canvas, in world coordinates. */
+  ray(clientX: number, clientY: number): THREE.Ray {
+    const rect = this.renderer.domElement.getBoundingClientRect();
+    const ndc = new THREE.Vector2(((clientX - rect.left) / rect.width) * 2 - 1, -((clientY - rect.top) / rect.height) * 2 + 1);
+    const rc = new THREE.Raycaster();
+    rc.setFromCamera(ndc, this.camera);
+    return rc.ray;
+  }
+
+  /** Client pixel of a world point. */
+  screenOf(p: THREE.Vector3): [number, number] {
+    const rect = this.renderer.domElement.getBoundingClientRect();
+    const v = p.clone().project(this.camera);
+    return [rect.left + ((v.x + 1) / 2) * rect.width, rect.top + ((1 - v.y) / 2) * rect.height];
+  }
+
+  /** What the server's camera needs to draw this view (Camera.look_at). */
+  cameraSpec(): Record<string, unknown> {
+    const c = this.camera;
+    const t = this.controls.target;
+    const up = new THREE.Vector3(0, 1, 0).applyQuaternion(c.quaternion);
+    const spec: Record<string, unknown> = { eye: c.position.toArray(), target: t.toArray(), up: up.toArray() };
+    if (c === this.perspective) spec.fov_deg = this.perspective.fov;
+    else spec.ortho_height_m = (this.orthographic.top - this.orthographic.bottom) / this.orthographic.zoom;
+    return spec;
+  }
+}
