@@ -78,8 +78,20 @@ __all__ = [
     "SphereFit",
     "fit_spheres",
     "load_solid",
+    "view",
+    "export_html",
     "State",
     "UnknownNameError",
     "__version__",
     "rotation",
 ]
+
+
+def __getattr__(name: str):
+    # The viewer (a server and its page) loads on first use: `sb.view(...)`, `sb.export_html(...)`.
+    if name in ("view", "export_html", "viewer"):
+        import importlib
+
+        viewer = importlib.import_module(f"{__name__}.viewer")
+        return viewer if name == "viewer" else getattr(viewer, name)
+    raise AttributeError(f"module 'spherebody' has no attribute {name!r}")

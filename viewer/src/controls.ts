@@ -85,7 +85,7 @@ export class Controls {
     const t = this.app.timeline;
     this.scrub.value = String(f);
     $("time").textContent = t.label();
-    this.play.textContent = t.playing ? "⏸" : "▶";
+    this.play.textContent = t.playing ? "pause" : "play";
     const rows = this.app.data.contactsAt(f);
     const multi = this.app.data.bodies.length > 1;
     $("contacts").replaceChildren(
@@ -113,7 +113,9 @@ export class Controls {
   }
 
   private key(e: KeyboardEvent): void {
-    if ((e.target as HTMLElement).tagName === "SELECT" || (e.target as HTMLElement).tagName === "INPUT" && e.key !== " ") return;
+    // Keys belong to the time controls everywhere but in lists and the joint sliders.
+    const el = e.target as HTMLElement;
+    if (el.tagName === "SELECT" || (el.tagName === "INPUT" && el.id !== "scrub" && (el as HTMLInputElement).type !== "checkbox")) return;
     const t = this.app.timeline;
     const n = e.shiftKey ? t.framesPerSecond : 1;
     const act: Record<string, () => void> = {

@@ -24,6 +24,7 @@ class App {
   readonly view = new View3D($("view"));
   selected = -1;
   hovered: { sphere: number; name: SphereName } | null = null;
+  lastPick: { sphere: number; name: SphereName; point: number[] } | null = null;
   dirty = true;
   shownFrame = -1;
   renders = 0;
@@ -66,13 +67,14 @@ class App {
     if (this.firstFrameMs < 0) this.firstFrameMs = performance.now() - t0;
   }
 
-  pick(clientX: number, clientY: number): { sphere: number; name: SphereName } | null {
+  pick(clientX: number, clientY: number): { sphere: number; name: SphereName; point: number[] } | null {
     const layer = this.view.layer;
     if (!layer) return null;
     const ray = this.view.ray(clientX, clientY);
     const hit = raycast(ray.origin.toArray(), ray.direction.toArray(), layer.centers, this.data.radius, (i) => layer.states[i] > 0);
     if (!hit) return null;
-    return { sphere: hit.sphere, name: this.data.name(hit.sphere, hit.point, this.timeline.frame, layer.centers) };
+    this.lastPick = { sphere: hit.sphere, point: hit.point, name: this.data.name(hit.sphere, hit.point, this.timeline.frame, layer.centers) };
+    return this.lastPick;
   }
 }
 
@@ -117,6 +119,10 @@ async function start(): Promise<void> {
   (window as unknown as { spherebodyViewer: unknown }).spherebodyViewer = {
     ready: true,
     mode: api ? "server" : "file",
+    nSpheres: () => app.data.nSpheres,
+    visibleCount: () => app.data.visible.reduce((n, v) => n + v, 0),
+    reference: () => app.data.bodies[0].reference,
+    picked: () => app.lastPick,
     frame: () => app.timeline.frame,
     nFrames: () => app.data.nFrames,
     playing: () => app.timeline.playing,
