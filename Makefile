@@ -59,12 +59,13 @@ $(STAMPS)/bench-deps: $(STAMPS)/venv
 	$(BIN)/pip install -q --disable-pip-version-check -c constraints.txt skia-python aggdraw moderngl bvhio morphit-rs
 	@touch $@
 
-bench: build $(STAMPS)/bench-deps
+bench: build $(STAMPS)/bench-deps $(STAMPS)/chromium
 	$(BIN)/python bench/fk_bench.py
 	cd bench && ../$(BIN)/python collide_bench.py
 	$(BIN)/python bench/render_bench.py
 	$(BIN)/python bench/bvh_bench.py
 	$(BIN)/python bench/fit_bench.py
+	$(BIN)/python bench/viewer_bench.py
 
 # Refit the reference adults' committed models (crates/spherebody-core/data/default-*.json)
 # after a change to the anthropometric data or to the sphere decomposition.

@@ -15,6 +15,7 @@ export class Controls {
   private readonly scrub = $<HTMLInputElement>("scrub");
   private readonly play = $<HTMLButtonElement>("play");
   private jointBusy = false;
+  private listedAt = 0;
   private jointQueued: number[] | null = null;
 
   constructor(private readonly app: App) {
@@ -86,6 +87,10 @@ export class Controls {
     this.scrub.value = String(f);
     $("time").textContent = t.label();
     this.play.textContent = t.playing ? "pause" : "play";
+    // While playing, the list is rebuilt at most 10 times a second (the DOM costs more than a frame).
+    const now = performance.now();
+    if (t.playing && now - this.listedAt < 100) return;
+    this.listedAt = now;
     const rows = this.app.data.contactsAt(f);
     const multi = this.app.data.bodies.length > 1;
     $("contacts").replaceChildren(

@@ -1,4 +1,4 @@
-// Every sphere of every body as one instanced, camera-facing quad whose fragments are
+// Every sphere of every body as one camera-facing quad (all in one draw call) whose fragments are
 // resolved by an exact ray–sphere test (orthographic or perspective), writing the true depth
 // of the sphere surface: exactly round, correct where spheres interpenetrate, one draw call.
 
@@ -98,30 +98,46 @@ void main() {
 
 export class SphereLayer {
   readonly mesh: THREE.Mesh;
+  /** Sphere centres (3 per sphere) and states (1 per sphere): write, then `commit()`. */
   readonly centers: Float32Array;
   readonly states: Float32Array;
   private readonly material: THREE.ShaderMaterial;
-  private readonly centerAttr: THREE.InstancedBufferAttribute;
-  private readonly stateAttr: THREE.InstancedBufferAttribute;
+  private readonly centerAttr: THREE.BufferAttribute;
+  private readonly stateAttr: THREE.BufferAttribute;
 
+  // One quad of 4 vertices per sphere in a single plain (not instanced) draw: SwiftShader,
+  // the CPU WebGL of GPU-less machines, spends far more per instance than per vertex
+  // (measured: 3,090 spheres 62 ms instanced, see bench/viewer_bench.py for the result).
   constructor(
     readonly radius: Float32Array,
     colors: Uint8Array,
   ) {
     const n = radius.length;
-    const quad = new THREE.PlaneGeometry(2, 2);
-    const g = new THREE.InstancedBufferGeometry();
-    g.index = quad.index;
-    g.setAttribute("position", quad.getAttribute("position"));
+    const corner = new Float32Array(4 * 3 * n);
+    const r4 = new Float32Array(4 * n);
+    const c4 = new Uint8Array(4 * 3 * n);
+    const index = new Uint32Array(6 * n);
+    const corners = [-1, -1, 1, -1, 1, 1, -1, 1];
+    for (let i = 0; i < n; i++) {
+      for (let k = 0; k < 4; k++) {
+        const v = 4 * i + k;
+        corner.set([corners[2 * k], corners[2 * k + 1], 0], 3 * v);
+        r4[v] = radius[i];
+        c4.set(colors.subarray(3 * i, 3 * i + 3), 3 * v);
+      }
+      index.set([4 * i, 4 * i + 1, 4 * i + 2, 4 * i, 4 * i + 2, 4 * i + 3], 6 * i);
+    }
+    const g = new THREE.BufferGeometry();
+    g.setIndex(new THREE.BufferAttribute(index, 1));
+    g.setAttribute("position", new THREE.BufferAttribute(corner, 3));
     this.centers = new Float32Array(3 * n);
     this.states = new Float32Array(n).fill(VISIBLE);
-    this.centerAttr = new THREE.InstancedBufferAttribute(this.centers, 3).setUsage(THREE.DynamicDrawUsage);
-    this.stateAttr = new THREE.InstancedBufferAttribute(this.states, 1).setUsage(THREE.DynamicDrawUsage);
+    this.centerAttr = new THREE.BufferAttribute(new Float32Array(12 * n), 3).setUsage(THREE.DynamicDrawUsage);
+    this.stateAttr = new THREE.BufferAttribute(new Float32Array(4 * n), 1).setUsage(THREE.DynamicDrawUsage);
     g.setAttribute("center", this.centerAttr);
-    g.setAttribute("radius", new THREE.InstancedBufferAttribute(radius, 1));
-    g.setAttribute("color", new THREE.InstancedBufferAttribute(colors, 3, true));
+    g.setAttribute("radius", new THREE.BufferAttribute(r4, 1));
+    g.setAttribute("color", new THREE.BufferAttribute(c4, 3, true));
     g.setAttribute("state", this.stateAttr);
-    g.instanceCount = n;
     this.material = new THREE.ShaderMaterial({
       glslVersion: THREE.GLSL3,
       vertexShader,
@@ -156,6 +172,18 @@ export class SphereLayer {
 
   /** Marks the sphere data changed (after writing `centers` / `states`). */
   commit(): void {
+    const c = this.centerAttr.array as Float32Array, st = this.stateAttr.array as Float32Array;
+    const src = this.centers, states = this.states;
+    for (let i = 0, n = states.length; i < n; i++) {
+      const x = src[3 * i], y = src[3 * i + 1], z = src[3 * i + 2], s = states[i];
+      for (let k = 0; k < 4; k++) {
+        const v = 4 * i + k;
+        c[3 * v] = x;
+        c[3 * v + 1] = y;
+        c[3 * v + 2] = z;
+        st[v] = s;
+      }
+    }
     this.centerAttr.needsUpdate = true;
     this.stateAttr.needsUpdate = true;
   }

@@ -4,11 +4,16 @@
 import * as THREE from "three";
 import { OrbitControls } from "three/examples/jsm/controls/OrbitControls.js";
 import { SphereLayer } from "./spheres";
+import { MeshSphereLayer } from "./mesh_spheres";
 import type { Look } from "./spheres";
 import { environmentMeshes } from "./environment";
 import type { SceneData } from "./scene_data";
 
 export type Preset = "front" | "side" | "top";
+
+/** Multisampling only with `?msaa=1`: the spheres' edges are resolved per fragment, so it
+ * smooths only polygon edges, and it triples the frame time of CPU WebGL (measured). */
+const MSAA = new URLSearchParams(location.search).get("msaa") === "1";
 
 export class View3D {
   readonly renderer: THREE.WebGLRenderer;
@@ -17,13 +22,15 @@ export class View3D {
   readonly orthographic = new THREE.OrthographicCamera(-1, 1, 1, -1, 0.01, 200);
   camera: THREE.PerspectiveCamera | THREE.OrthographicCamera = this.perspective;
   readonly controls: OrbitControls;
-  layer: SphereLayer | null = null;
+  layer: SphereLayer | MeshSphereLayer | null = null;
+  /** `?spheres=mesh` draws triangulated instances instead of impostors (for measuring). */
+  private readonly meshSpheres = new URLSearchParams(location.search).get("spheres") === "mesh";
   private env: THREE.Group | null = null;
   private centre = new THREE.Vector3();
   private size = 1;
 
   constructor(readonly host: HTMLElement) {
-    this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: false });
+    this.renderer = new THREE.WebGLRenderer({ antialias: MSAA, alpha: false, preserveDrawingBuffer: false });
     this.renderer.setPixelRatio(window.devicePixelRatio);
     this.renderer.setClearColor(0x111111);
     host.appendChild(this.renderer.domElement);
@@ -42,7 +49,7 @@ export class View3D {
       this.scene.remove(this.layer.mesh);
       this.layer.mesh.geometry.dispose();
     }
-    this.layer = new SphereLayer(data.radius, data.colors);
+    this.layer = this.meshSpheres ? new MeshSphereLayer(data.radius, data.colors) : new SphereLayer(data.radius, data.colors);
     this.scene.add(this.layer.mesh);
     if (this.env) this.scene.remove(this.env);
     this.env = environmentMeshes(data.env.vertices, data.env.starts, data.env.colors, data.env.names);
