@@ -147,3 +147,17 @@ def test_exported_html_works_from_a_file_url(browser, tmp_path):
         assert page.errors == []
     finally:
         page.close()
+
+
+def test_view_command_plays_an_asf_amc_take(browser):
+    c = corpus_dir() / "asfamc"
+    with view_command(str(c / "backflip.amc"), "--asf", str(c / "backflip.asf"), "--env", "sample-cockpit") as (url, _, _):
+        page = open_page(browser, url)
+        try:
+            assert page.evaluate("window.spherebodyViewer.nFrames()") == 247
+            page.evaluate("window.spherebodyViewer.seek(120)")
+            img, pts = body_pixels(page)
+            assert np.mean([np.abs(img[y, x] - 0x11).sum() > 30 for x, y in pts]) > 0.5
+            assert page.errors == []
+        finally:
+            page.close()

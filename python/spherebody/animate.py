@@ -98,14 +98,16 @@ def render_video(
     fps: float | None = None,
     contacts: bool = True,
     progress: bool = True,
+    template=None,
 ) -> Video:
-    """Renders the motion to `out`: an .mp4 (H.264) or a folder of PNGs."""
+    """Renders the motion to `out`: an .mp4 (H.264) or a folder of PNGs. `template` is the
+    pose whose reference segment and placement the frames keep (``Body.forward_batch``)."""
     out = Path(out)
     if not (np.isfinite(slow) and slow > 0):
         raise ValueError(f"slow {slow}: expected > 0")
     fps = fps or min(60.0, round(1.0 / frame_time_s, 3))
     q, tr, times = resample(rotations, translations, frame_time_s, fps, slow)
-    batch = body.forward_batch(q, translations=tr)
+    batch = body.forward_batch(q, translations=tr, template=template)
     spheres = batch.spheres
     if camera is None:
         allpts = spheres.reshape(-1, 4)
@@ -117,7 +119,7 @@ def render_video(
     timeline = ""
     contacts_path = None
     if contacts:
-        motion = contacts_over_motion(body, q, translations=tr, frame_time_s=1.0 / fps, env=environment)
+        motion = contacts_over_motion(body, q, translations=tr, frame_time_s=1.0 / fps, env=environment, template=template)
         pairs = motion.frame_sphere_pairs()
         colors = np.ones((len(q), spheres.shape[1], 3))
         colors[pairs[:, 0], pairs[:, 1]] = CONTACT_COLOR

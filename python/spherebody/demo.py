@@ -141,6 +141,12 @@ def run(out_dir: Path) -> str:
     q, dt = crossing_motion(body)
     video = render_video(body, q, dt, out_dir / "demo_motion.mp4", slow=2.0, size=(480, 360), view="front", progress=False)
     text += f"video: {video.path.name} ({video.frames} frames at {video.fps:g} fps), contacts in {video.contacts_path.name}\n"
+    from .takes import Take
+    from .viewer import export_html
+
+    export_html([Take("arms folding", body, q, None, dt)], out_dir / "demo_motion.html")
+    text += "in the browser: demo_motion.html (one file; play, scrub, orbit, hover for names)\n"
     text += "your own capture: .venv/bin/spherebody animate FILE.bvh -o out.mp4  (or FILE.amc --asf FILE.asf)\n"
+    text += "  or in the browser: .venv/bin/spherebody view FILE.bvh\n"
     write_atomic(out_dir / "demo_summary.txt", text)
     return text + f"wrote {out_dir / 'demo_spheres.npz'}, {out_dir / 'demo_pose.json'}, {out_dir / 'demo_summary.txt'}\n"

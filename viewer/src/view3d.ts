@@ -66,7 +66,7 @@ export class View3D {
   }
 
   preset(p: Preset): void {
-    const d = this.size * 2.2;
+    const d = this.size * 1.7;
     const offsets: Record<Preset, [number, number, number]> = { front: [d, 0.0001, 0], side: [0.0001, d, 0], top: [0.0001, 0, d] };
     const o = offsets[p];
     this.camera.position.set(this.centre.x + o[0], this.centre.y + o[1], this.centre.z + o[2]);

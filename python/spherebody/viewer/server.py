@@ -222,7 +222,7 @@ class _Handler(BaseHTTPRequestHandler):
             out = Path(tmp) / "view.mp4"
             render_video(
                 b.take.body, b.rotations, scene.frame_time_s, out, translations=b.translations, camera=camera,
-                mode=str(body.get("mode", "shaded")), environment=scene.environment, progress=False,
+                mode=str(body.get("mode", "shaded")), environment=scene.environment, progress=False, template=scene._template(b),
             )
             data = out.read_bytes()
         self._send(HTTPStatus.OK, data, "video/mp4", {"Content-Disposition": 'attachment; filename="spherebody.mp4"'})
