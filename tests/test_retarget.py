@@ -96,3 +96,39 @@ def test_unmapped_and_bad_maps_are_reported():
         retarget(BODY, anim, mapping={**rig_map("openni"), "pelvis": ("TORSO#", "TORSO#", "TAIL")})
     with pytest.raises(ValueError, match="coincide"):
         retarget(BODY, anim, mapping={**rig_map("openni"), "pelvis": ("TORSO#", "TORSO#", "TLS")})
+
+
+@pytest.mark.parametrize("rig", ["cmu-bvh", "cmu-asf", "openni"])
+def test_the_body_rebuilt_at_the_performer_s_size(rig):
+    """`performer_body`: legs as long as the capture's (the root's path then needs no scaling)
+    and the hands and feet closer to the performer's than on the reference adult."""
+    from spherebody.retarget import performer_body, stature_m
+
+    anim = TAKES[rig]()
+    fitted = performer_body(anim)
+    r = retarget(fitted, anim)
+    assert abs(r.scale - 1.0) < 0.01, r.scale
+    assert abs(stature_m(fitted) - stature_m(BODY) / retarget(BODY, anim).scale) < 0.01
+    assert fitted.total_mass_kg / stature_m(fitted) ** 2 == pytest.approx(BODY.total_mass_kg / stature_m(BODY) ** 2, rel=0.02)
+    pos = anim.positions() @ r.world_from_capture.T
+    res = r.forward(fitted)
+    table, pts = rig_map(rig), _points(anim)
+    seg = {n: i for i, n in enumerate(fitted.segment_names)}
+    j = list(fitted.joint_child).index(seg["l_foot"])
+    ankle = np.einsum("nij,j->ni", res.world_from_segment[:, seg["l_foot"]], np.r_[fitted.joint_in_child[j], 1.0])[:, :3]
+    hip_c = 0.5 * (pos[:, pts[table["l_thigh"][1]]] + pos[:, pts[table["r_thigh"][1]]])
+    cap_ankle = pos[:, pts[table["l_foot"][0]]] - hip_c
+    pelvis = res.world_from_segment[:, seg["pelvis"], :3, 3]
+    # Ankle relative to the pelvis against the capture's ankle relative to the hips' centre.
+    err = np.linalg.norm((ankle - pelvis) - cap_ankle, axis=1)
+    assert np.median(err) < 0.08, np.median(err)
+
+
+def test_cli_fit_performer(tmp_path):
+    import subprocess
+    import sys
+
+    out = tmp_path / "a.mp4"
+    r = subprocess.run([sys.executable, "-m", "spherebody.cli", "animate", str(C / "bvh" / "mae_wave" / "ko_wave1.bvh"), "--fit-performer", "--size", "96x64", "-o", str(out)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "scale 1.00" in r.stdout and out.exists()

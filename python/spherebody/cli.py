@@ -310,7 +310,7 @@ def _take(args: argparse.Namespace, path: Path):
     """The take in `path` on the body the options give (see takes.on_body)."""
     return on_body(
         path, _body(args), asf=args.asf, fps_in=args.fps_in, units=args.units, map_path=args.map,
-        skeleton=args.skeleton, up=args.up, strict=bool(args.model),
+        skeleton=args.skeleton, up=args.up, strict=bool(args.model), fit_performer=args.fit_performer, sex=args.sex,
     )
 
 
@@ -479,6 +479,7 @@ def parser() -> argparse.ArgumentParser:
     _add_units_option(ani)
     ani.add_argument("--map", metavar="FILE", help="joint map JSON (spherebody.rigmap) for a rig the built-in maps do not know")
     ani.add_argument("--skeleton", action="store_true", help="draw the file's own skeleton as spheres instead of retargeting onto the body")
+    ani.add_argument("--fit-performer", action="store_true", help="rebuild the default body at the performer's size (legs as long as the capture's)")
     ani.add_argument("--up", choices=("y", "z"), help="with --skeleton: the file's up axis (default: the rest skeleton's taller axis)")
     ani.set_defaults(func=cmd_animate)
 

@@ -21,6 +21,7 @@ def _scene(args: argparse.Namespace):
         return scene_of(
             args.motions, body=body, env=args.env, asf=args.asf, fps_in=args.fps_in, units=args.units,
             map_path=args.map, skeleton=args.skeleton, up=args.up, strict=bool(args.body), spacing_m=args.spacing,
+            fit_performer=args.fit_performer, sex=args.sex,
         )
     except ValueError as e:
         raise UsageError(str(e)) from None
@@ -78,6 +79,8 @@ def add_parsers(sub) -> None:
         p.add_argument("--map", metavar="FILE", help="joint map JSON (spherebody.rigmap)")
         p.add_argument("--skeleton", action="store_true", help="draw the files' own skeletons as spheres")
         p.add_argument("--up", choices=("y", "z"), help="with --skeleton: the files' up axis")
+        p.add_argument("--fit-performer", action="store_true", help="rebuild the default body at each performer's size")
+        p.add_argument("--sex", choices=("male", "female"), default="male", help="the default body's sex (default male)")
         p.add_argument("--spacing", type=float, default=1.0, metavar="M", help="several bodies: this far apart, side by side (default 1 m)")
         if name == "view":
             p.add_argument("--host", default="127.0.0.1", help="address to bind (default 127.0.0.1: this machine only)")

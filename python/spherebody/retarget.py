@@ -304,3 +304,23 @@ def skeleton_motion(anim: Animation, *, up: str | None = None, mass_kg: float = 
     translations[:, roots] = translations[:, roots] @ turn.T
     retargeted = Retargeted(rotations, translations, anim.frame_time_s, "skeleton", 1.0, turn)
     return body, retargeted
+
+
+def stature_m(body: Body) -> float:
+    """Height of the body's spheres standing at rest (top of the head to the soles)."""
+    s = body.forward(body.pose()).spheres
+    return float((s[:, 2] + s[:, 3]).max() - (s[:, 2] - s[:, 3]).min())
+
+
+def performer_body(anim: Animation, *, sex: str = "male", rig: str | None = None, mapping: dict | None = None) -> Body:
+    """The default body rebuilt at the performer's size: its stature scaled so that its legs
+    (hip to ankle) are as long as the capture's, its mass with the same body-mass index, and
+    its spheres fitted anew at that size. Retargeting onto it then needs (almost) no scaling
+    of the root's path."""
+    reference = Body.default(sex=sex)
+    r = retarget(reference, anim, rig=rig, mapping=mapping)
+    factor = 1.0 / r.scale
+    stature = stature_m(reference) * factor
+    if not 1.2 <= stature <= 2.3:
+        raise ValueError(f"performer's legs give a stature of {stature:.2f} m: expected 1.2-2.3 m (check the file's units, --units)")
+    return Body.default(sex=sex, stature_m=stature, mass_kg=reference.total_mass_kg * factor**2)

@@ -64,11 +64,15 @@ def on_body(
     skeleton: bool = False,
     up: str | None = None,
     strict: bool = False,
+    fit_performer: bool = False,
+    sex: str = "male",
 ) -> Take:
     """The take in `path` on `body` (retargeted by a built-in or `map_path` joint map), or on
     a sphere body built from the file's own skeleton (`skeleton`, or when no map fits and not
-    `strict`). A ``spherebody.motion`` JSON file is read as it is, on `body`."""
-    from .retarget import load_map, retarget, skeleton_motion
+    `strict`). A ``spherebody.motion`` JSON file is read as it is, on `body`. With
+    `fit_performer`, the default body of `sex` is first rebuilt at the performer's size
+    (``retarget.performer_body``)."""
+    from .retarget import load_map, performer_body, retarget, skeleton_motion
 
     path = Path(path)
     if path.suffix.lower() == ".json":
@@ -81,6 +85,10 @@ def on_body(
             body, r = skeleton_motion(anim, up=up)
         else:
             mapping = load_map(map_path, body) if map_path else None
+            if fit_performer:
+                if strict:
+                    raise UsageError("--fit-performer rebuilds the default body; it cannot resize a model file")
+                body = performer_body(anim, sex=sex, mapping=mapping)
             try:
                 r = retarget(body, anim, mapping=mapping)
             except ValueError as e:

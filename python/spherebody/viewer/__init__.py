@@ -33,7 +33,7 @@ def scene_of(
 ) -> ViewScene:
     """A scene of one body per motion: files (BVH, AMC with `asf`, motion JSON) or Takes.
     Without motions, the default body standing still."""
-    body = body or Body.default()
+    body = body or Body.default(sex=take_options.get("sex", "male"))
     takes = []
     for m in motions:
         takes.append(m if isinstance(m, Take) else on_body(Path(m), body, asf=asf, **take_options))
