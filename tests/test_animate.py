@@ -87,3 +87,26 @@ def test_animate_errors_are_one_line(tmp_path):
         r = subprocess.run([str(BIN), "animate", *args], capture_output=True, text=True)
         assert r.returncode == 2 and message in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
     assert not list(tmp_path.iterdir())
+
+
+def _corpus_takes():
+    c = corpus_dir()
+    takes = [(p, None) for p in sorted((c / "bvh").rglob("*.bvh"))]
+    takes += [(a, c / "asfamc" / (a.stem.rstrip("0123456789") + ".asf")) for a in sorted((c / "asfamc").glob("*.amc"))]
+    return takes
+
+
+@pytest.mark.parametrize("path, asf", _corpus_takes(), ids=lambda v: getattr(v, "name", ""))
+def test_every_corpus_take_becomes_a_video_with_its_listing(tmp_path, path, asf):
+    """One command per corpus file: the MP4 decodes to the frames the take spans at the
+    video rate, the body is drawn, and the contact listing is written beside it."""
+    out = tmp_path / "take.mp4"
+    extra = ["--asf", str(asf)] if asf else []
+    r = subprocess.run([str(BIN), "animate", str(path), *extra, "--size", "96x64", "--fps", "15", "-o", str(out)], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    anim = sb.Animation.load_asf_amc(asf, path) if asf else sb.Animation.load_bvh(path)
+    expected = int(np.floor((anim.n_frames - 1) * anim.frame_time_s * 15 + 0.5)) + 1
+    frames = decode(out)
+    assert len(frames) == expected and frames[0].shape == (64, 96, 3)
+    assert max(f.max() for f in frames[:: max(1, len(frames) // 10)]) > 120, "the body is drawn"
+    assert (tmp_path / "take.contacts.txt").is_file()
