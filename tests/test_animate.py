@@ -110,3 +110,68 @@ def test_every_corpus_take_becomes_a_video_with_its_listing(tmp_path, path, asf)
     assert len(frames) == expected and frames[0].shape == (64, 96, 3)
     assert max(f.max() for f in frames[:: max(1, len(frames) // 10)]) > 120, "the body is drawn"
     assert (tmp_path / "take.contacts.txt").is_file()
+
+
+def _background_video(path: Path, n: int, width: int, height: int, fps: int = 30) -> np.ndarray:
+    """A video whose frame k is a flat colour of its own; returns the colours."""
+    colors = np.stack([np.arange(n) * 7 % 200 + 30, np.full(n, 90), 220 - np.arange(n) * 5 % 180], 1).astype(np.uint8)
+    with av.open(str(path), "w") as c:
+        s = c.add_stream("libx264", rate=fps)
+        s.width, s.height, s.pix_fmt = width, height, "yuv420p"
+        s.options = {"crf": "1"}
+        for col in colors:
+            img = np.broadcast_to(col, (height, width, 3)).copy()
+            for p in s.encode(av.VideoFrame.from_ndarray(img, format="rgb24")):
+                c.mux(p)
+        for p in s.encode():
+            c.mux(p)
+    return colors
+
+
+def test_superimposed_on_a_video_frame_by_frame(tmp_path):
+    """The seed's registration with high-speed film: each video frame is the background's
+    frame at the same time, the body drawn over it in the given camera."""
+    bg = tmp_path / "film.mp4"
+    colors = _background_video(bg, 31, 96, 64)
+    q, dt = crossing_motion(BODY)  # 31 frames at 30 fps
+    cam = sb.Camera.look_at((3.5, 0.0, 1.0), (0.0, 0.0, 0.95), width=96, height=64, fov_deg=40)
+    out = tmp_path / "over.mp4"
+    animate.render_video(BODY, q, dt, out, camera=cam, over=bg, contacts=False, progress=False, mode="disks")
+    frames = decode(out)
+    assert len(frames) == 31
+    for k in (0, 10, 30):
+        corner = frames[k][2:8, 2:8].reshape(-1, 3).mean(0)
+        assert np.abs(corner - colors[k]).max() < 12, (k, corner, colors[k])
+        centre = frames[k][28:36, 44:52].reshape(-1, 3).mean(0)
+        assert np.abs(centre - colors[k]).max() > 40, "the body is drawn over the film"
+    with pytest.raises(sb.FileError, match="the camera is 64"):
+        animate.render_video(BODY, q, dt, tmp_path / "x.mp4", camera=sb.Camera.look_at((3, 0, 1), (0, 0, 1), width=64, height=64), over=bg, progress=False)
+    assert not (tmp_path / "x.mp4").exists()
+
+
+def test_markers_are_drawn_in_the_same_camera(tmp_path):
+    from spherebody.markers import Markers
+
+    q, dt = crossing_motion(BODY)
+    cam = sb.Camera.look_at((3.5, 0.0, 1.0), (0.0, 0.0, 0.95), width=96, height=64, fov_deg=40)
+    point = np.array([0.0, 0.6, 1.5])  # beside the head, in front of nothing
+    pos = np.tile(point, (10, 1, 1))
+    pos[5:] = np.nan  # seen only in the first third of a second
+    m = Markers(["LFHD"], pos, rate_hz=30.0, units="m", first_frame=1)
+    out = tmp_path / "frames"
+    animate.render_video(BODY, q, dt, out, camera=cam, markers=m, marker_radius_m=0.06, contacts=False, progress=False, mode="shaded")
+    x, y = np.floor(cam.project(point[None])[0, :2]).astype(int)
+    from PIL import Image
+
+    first = np.asarray(Image.open(out / "frame_00000.png"))
+    last = np.asarray(Image.open(out / "frame_00030.png"))
+    r, g, b = first[y, x, :3].astype(int)
+    assert g > 100 and g > r + 60 and g > b + 60, (r, g, b)
+    assert last[y, x, :3].max() < 40, "a missing marker is not drawn"
+
+
+def test_over_needs_a_camera(tmp_path):
+    bg = tmp_path / "film.mp4"
+    _background_video(bg, 3, 96, 64)
+    r = subprocess.run([str(BIN), "animate", str(WAVE), "--over", str(bg), "-o", str(tmp_path / "o.mp4")], capture_output=True, text=True)
+    assert r.returncode == 2 and "--camera" in r.stderr and len(r.stderr.strip().splitlines()) == 1

@@ -17,9 +17,11 @@ from pathlib import Path
 import numpy as np
 
 from ._core import Body, Camera, Environment, contacts_over_motion, render_frames, write_png
+from .composite import Background as _Background, composite
 from .views import view_camera
 
 CONTACT_COLOR = (1.0, 0.25, 0.15)
+MARKER_COLOR = (0.2, 1.0, 0.35)
 CHUNK = 32
 
 
@@ -99,9 +101,16 @@ def render_video(
     contacts: bool = True,
     progress: bool = True,
     template=None,
+    over: str | os.PathLike | None = None,
+    markers=None,
+    marker_radius_m: float = 0.012,
 ) -> Video:
     """Renders the motion to `out`: an .mp4 (H.264) or a folder of PNGs. `template` is the
-    pose whose reference segment and placement the frames keep (``Body.forward_batch``)."""
+    pose whose reference segment and placement the frames keep (``Body.forward_batch``).
+
+    Superimposition: `over` (a video or a photograph, the camera's size) is the background,
+    frame by frame at the video's times; `markers` (``markers.Markers``, e.g. from a C3D
+    file) are drawn as small green spheres in the same camera, at the nearest marker frame."""
     out = Path(out)
     if not (np.isfinite(slow) and slow > 0):
         raise ValueError(f"slow {slow}: expected > 0")
@@ -115,6 +124,12 @@ def render_video(
         hi = np.nanmax(allpts[:, :3] + allpts[:, 3:], 0)
         corners = np.array([[x, y, z, 0.0] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
         camera = view_camera(corners, view, width=size[0], height=size[1], perspective=True)
+    if markers is not None:
+        if mode == "outline":
+            raise ValueError("markers are drawn as spheres: choose a mode other than outline")
+        idx = np.clip(np.rint(times / slow * markers.rate_hz).astype(int), 0, markers.n_frames - 1)
+        pts = markers.positions[idx]
+        marker_spheres = np.concatenate([pts, np.full(pts.shape[:2] + (1,), marker_radius_m)], axis=2)
     colors = None
     timeline = ""
     contacts_path = None
@@ -127,11 +142,23 @@ def render_video(
         colors[pairs[hit, 0], pairs[hit, 2]] = CONTACT_COLOR
         timeline = motion.timeline_text()
         contacts_path = out.with_suffix(".contacts.txt") if out.suffix else out / "contacts.txt"
+    if markers is not None:
+        body_colors = np.ones((len(q), spheres.shape[1], 3)) if colors is None else colors
+        colors = np.concatenate([body_colors, np.broadcast_to(MARKER_COLOR, marker_spheres.shape[:2] + (3,))], axis=1)
+        spheres = np.concatenate([spheres, marker_spheres], axis=1)
+    background = _Background(over, camera.width, camera.height) if over is not None else None
     sink = _PngSink(out) if not out.suffix else _Mp4Sink(out, fps, camera.width, camera.height)
     bar = _progress(progress, len(q), out.name)
     def draw(start: int) -> np.ndarray:
         stop = min(start + CHUNK, len(q))
-        return render_frames(spheres[start:stop], camera, mode=mode, body=body, colors=None if colors is None else colors[start:stop], environment=environment)
+        options = dict(mode=mode, body=None if markers is not None else body, colors=None if colors is None else colors[start:stop], environment=environment)
+        if background is None:
+            return render_frames(spheres[start:stop], camera, **options)
+        # Coverage from a render over black and one over white (composite.py), over the
+        # background's frames at these times.
+        black = render_frames(spheres[start:stop], camera, background=(0.0, 0.0, 0.0), **options)
+        white = render_frames(spheres[start:stop], camera, background=(1.0, 1.0, 1.0), **options)
+        return composite(black, white, background.frames(times[start:stop] / slow))
 
     # The next chunk is drawn (in Rust, without the GIL) while this one is encoded.
     from concurrent.futures import ThreadPoolExecutor
@@ -152,6 +179,8 @@ def render_video(
         raise
     finally:
         bar(None)
+        if background is not None:
+            background.close()
     if contacts_path is not None:
         from ._files import write_atomic
 

@@ -328,16 +328,31 @@ def cmd_animate(args: argparse.Namespace) -> int:
         raise UsageError(f"{out}: expected an .mp4 file, or a folder for a PNG sequence")
     if args.slow <= 0:
         raise UsageError(f"--slow {args.slow}: expected > 0")
-    _refuse_overwrite_of_input(str(out), [p for p in (args.motion, args.asf, args.model, args.env, args.map) if p])
+    _refuse_overwrite_of_input(str(out), [p for p in (args.motion, args.asf, args.model, args.env, args.map, args.camera, args.over, args.markers) if p])
     take = _take(args, motion)
     if take.note:
         print(take.note)
     body = take.body
+    camera = markers = None
+    if args.over:
+        from .composite import read_image
+
+        height, width = read_image(args.over).shape[:2]  # the video is the background's size
+    if args.camera:
+        from .cameras import load_camera
+
+        camera = load_camera(args.camera, width, height)
+    elif args.over:
+        raise UsageError("--over needs the camera the background was taken with: --camera FILE (docs/formats.md)")
+    if args.markers:
+        from .markers import load_c3d
+
+        markers = load_c3d(args.markers)
     try:
         video = render_video(
             body, take.rotations_wxyz, take.frame_time_s, out, translations=take.translations, mode=args.mode, view=args.view,
             size=(width, height), environment=_environment(args.env), slow=args.slow, fps=args.fps, contacts=not args.no_contacts,
-            progress=sys.stderr.isatty(),
+            progress=sys.stderr.isatty(), camera=camera, over=args.over, markers=markers,
         )
     except ValueError as e:
         raise UsageError(str(e)) from None
@@ -479,6 +494,9 @@ def parser() -> argparse.ArgumentParser:
     _add_units_option(ani)
     ani.add_argument("--map", metavar="FILE", help="joint map JSON (spherebody.rigmap) for a rig the built-in maps do not know")
     ani.add_argument("--skeleton", action="store_true", help="draw the file's own skeleton as spheres instead of retargeting onto the body")
+    ani.add_argument("--camera", metavar="FILE", help="camera JSON (intrinsics + extrinsics, or registered from correspondences)")
+    ani.add_argument("--over", metavar="VIDEO_OR_PHOTO", help="superimpose on this video (frame by frame) or photograph; needs --camera")
+    ani.add_argument("--markers", metavar="FILE.c3d", help="draw these C3D markers as green spheres in the same camera")
     ani.add_argument("--fit-performer", action="store_true", help="rebuild the default body at the performer's size (legs as long as the capture's)")
     ani.add_argument("--up", choices=("y", "z"), help="with --skeleton: the file's up axis (default: the rest skeleton's taller axis)")
     ani.set_defaults(func=cmd_animate)
