@@ -65,6 +65,7 @@ bench: build $(STAMPS)/bench-deps $(STAMPS)/chromium
 	$(BIN)/python bench/render_bench.py
 	$(BIN)/python bench/bvh_bench.py
 	$(BIN)/python bench/fit_bench.py
+	$(BIN)/python bench/animate_bench.py
 	$(BIN)/python bench/viewer_bench.py
 
 # Refit the reference adults' committed models (crates/spherebody-core/data/default-*.json)

@@ -175,3 +175,21 @@ def test_over_needs_a_camera(tmp_path):
     _background_video(bg, 3, 96, 64)
     r = subprocess.run([str(BIN), "animate", str(WAVE), "--over", str(bg), "-o", str(tmp_path / "o.mp4")], capture_output=True, text=True)
     assert r.returncode == 2 and "--camera" in r.stderr and len(r.stderr.strip().splitlines()) == 1
+
+
+def test_the_renderer_s_yuv_equals_ffmpeg_s_conversion():
+    """render_frames(pixel_format="yuv420p") matches swscale's rgb24 → yuv420p (BT.601,
+    limited range) to within one level, so videos look as before the conversion moved."""
+    q, _ = crossing_motion(BODY)
+    s = BODY.forward_batch(q[::10]).spheres
+    cam = sb.Camera.look_at((3.5, 0.0, 1.0), (0.0, 0.0, 0.95), width=96, height=64, fov_deg=40)
+    rgba = sb.render_frames(s, cam, mode="shaded", body=BODY)
+    yuv = sb.render_frames(s, cam, mode="shaded", body=BODY, pixel_format="yuv420p")
+    assert yuv.shape == (len(s), 96, 96)
+    for a, b in zip(rgba, yuv):
+        ref = av.VideoFrame.from_ndarray(np.ascontiguousarray(a[..., :3]), format="rgb24").reformat(format="yuv420p").to_ndarray()
+        assert np.abs(ref.astype(int) - b.astype(int)).max() <= 1
+    with pytest.raises(sb.ArgumentError, match="even"):
+        sb.render_frames(s, sb.Camera.look_at((3, 0, 1), (0, 0, 1), width=95, height=64), pixel_format="yuv420p")
+    with pytest.raises(sb.ArgumentError, match="pixel_format"):
+        sb.render_frames(s, cam, pixel_format="nv12")

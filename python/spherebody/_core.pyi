@@ -301,6 +301,7 @@ def render_frames(
     environment: Environment | None = None,
     background: Sequence[float] = (0.0, 0.0, 0.0),
     near_far: Sequence[float] = (1.0, 0.35),
+    pixel_format: str = "rgba",
 ) -> npt.NDArray[np.uint8]: ...
 
 class Capture:

@@ -153,7 +153,9 @@ def render_video(
         stop = min(start + CHUNK, len(q))
         options = dict(mode=mode, body=None if markers is not None else body, colors=None if colors is None else colors[start:stop], environment=environment)
         if background is None:
-            return render_frames(spheres[start:stop], camera, **options)
+            # MP4: the renderer converts to the encoder's YUV 4:2:0 in its parallel workers
+            # (swscale one frame at a time cost more than the encoding itself).
+            return render_frames(spheres[start:stop], camera, pixel_format="yuv420p" if out.suffix else "rgba", **options)
         # Coverage from a render over black and one over white (composite.py), over the
         # background's frames at these times.
         black = render_frames(spheres[start:stop], camera, background=(0.0, 0.0, 0.0), **options)
@@ -230,7 +232,11 @@ class _Mp4Sink:
         self.av = av
 
     def add(self, img: np.ndarray) -> None:
-        frame = self.av.VideoFrame.from_ndarray(np.ascontiguousarray(img[..., :3]), format="rgb24")
+        """One picture: (3H/2, W) YUV 4:2:0 planes from the renderer, or (H, W, 3|4) RGB."""
+        if img.ndim == 2:
+            frame = self.av.VideoFrame.from_ndarray(img, format="yuv420p")
+        else:
+            frame = self.av.VideoFrame.from_ndarray(np.ascontiguousarray(img[..., :3]), format="rgb24")
         for packet in self.stream.encode(frame):
             self.container.mux(packet)
 

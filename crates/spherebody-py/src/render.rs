@@ -226,9 +226,10 @@ impl PyRenderer {
 
 /// Draws many frames at once on all cores: `spheres` (N, K, 4) world spheres per frame (a
 /// batch's `spheres`), `colors` (N, K, 3) per frame if given; `body` supplies the segments of
-/// the spheres for the outline (its full level, or `level`). Returns (N, H, W, 4) uint8.
+/// the spheres for the outline (its full level, or `level`). Returns (N, H, W, 4) uint8, or
+/// with `pixel_format = "yuv420p"` (N, 3H/2, W) uint8 planes ready for an H.264 encoder.
 #[pyfunction]
-#[pyo3(signature = (spheres, camera, *, mode = "antialiased", body = None, level = "full", colors = None, environment = None, background = [0.0, 0.0, 0.0], near_far = [1.0, 0.35]))]
+#[pyo3(signature = (spheres, camera, *, mode = "antialiased", body = None, level = "full", colors = None, environment = None, background = [0.0, 0.0, 0.0], near_far = [1.0, 0.35], pixel_format = "rgba"))]
 #[allow(clippy::too_many_arguments)]
 pub fn render_frames<'py>(
     py: Python<'py>,
@@ -241,9 +242,16 @@ pub fn render_frames<'py>(
     environment: Option<PyRef<'py, PyEnvironment>>,
     background: [f64; 3],
     near_far: [f64; 2],
+    pixel_format: &str,
 ) -> PyResult<Bound<'py, PyAny>> {
     use rayon::prelude::*;
+    use spherebody_core::raster::yuv::{rgba_to_yuv420p, yuv420_len};
     let mode = Mode::parse(mode).py_err()?;
+    let yuv = match pixel_format {
+        "rgba" => false,
+        "yuv420p" => true,
+        other => return Err(arg_err(format!("pixel_format '{other}': expected rgba or yuv420p"))),
+    };
     let (data, shape) = f64_data(&spheres, "spheres", &[None, None, Some(4)])?;
     let (n, k) = (shape[0], shape[1]);
     let world: Vec<[f64; 4]> = data.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]).collect();
@@ -266,14 +274,29 @@ pub fn render_frames<'py>(
     let polygons = environment.map(|e| e.polygons.clone()).unwrap_or_default();
     let style = Style { background, near_far, ..Style::default() };
     let cam = camera.camera;
-    let frame_bytes = cam.width * cam.height * 4;
+    if yuv && (cam.width % 2 != 0 || cam.height % 2 != 0) {
+        return Err(arg_err(format!("yuv420p needs even width and height, the camera is {}×{}", cam.width, cam.height)));
+    }
+    let rgba_bytes = cam.width * cam.height * 4;
+    let frame_bytes = if yuv { yuv420_len(cam.width, cam.height) } else { rgba_bytes };
     let mut out = vec![0u8; n * frame_bytes];
     py.detach(|| {
-        out.par_chunks_mut(frame_bytes.max(1)).enumerate().try_for_each_init(Renderer::new, |r, (f, img)| {
+        // Each worker draws into its own RGBA scratch when the output is YUV.
+        let init = || (Renderer::new(), if yuv { vec![0u8; rgba_bytes] } else { Vec::new() });
+        out.par_chunks_mut(frame_bytes.max(1)).enumerate().try_for_each_init(init, |(r, scratch), (f, img)| {
             let scene = Scene { spheres: &world[f * k..(f + 1) * k], colors: cols.as_ref().map(|c| &c[f * k..(f + 1) * k]), parts: parts.as_deref(), adjacent_parts: &adjacent, polygons: &polygons };
-            r.render_into(&cam, &scene, mode, &style, img)
+            if yuv {
+                r.render_into(&cam, &scene, mode, &style, scratch)?;
+                rgba_to_yuv420p(scratch, cam.width, cam.height, img)
+            } else {
+                r.render_into(&cam, &scene, mode, &style, img)
+            }
         })
     })
     .py_err()?;
-    array(py, out, &[n, cam.height, cam.width, 4])
+    if yuv {
+        array(py, out, &[n, cam.height * 3 / 2, cam.width])
+    } else {
+        array(py, out, &[n, cam.height, cam.width, 4])
+    }
 }

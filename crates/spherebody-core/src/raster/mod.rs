@@ -16,6 +16,7 @@ mod polygons;
 mod resolve;
 mod spheres;
 mod svg;
+pub mod yuv;
 
 use crate::collide::Polygon;
 use crate::error::{Error, Result};
