@@ -193,3 +193,12 @@ def test_the_renderer_s_yuv_equals_ffmpeg_s_conversion():
         sb.render_frames(s, sb.Camera.look_at((3, 0, 1), (0, 0, 1), width=95, height=64), pixel_format="yuv420p")
     with pytest.raises(sb.ArgumentError, match="pixel_format"):
         sb.render_frames(s, cam, pixel_format="nv12")
+
+
+def test_duration_stretches_the_take_to_a_length_of_video(tmp_path):
+    out = tmp_path / "two_seconds.mp4"
+    r = subprocess.run([str(BIN), "animate", str(WAVE), "--duration", "2", "--fps", "10", "--size", "96x64", "--up", "y", "-o", str(out)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert len(decode(out)) == 21  # 0 s .. 2 s at 10 frames a second
+    r = subprocess.run([str(BIN), "animate", str(WAVE), "--duration", "0", "-o", str(tmp_path / "x.mp4")], capture_output=True, text=True)
+    assert r.returncode == 2 and "--duration 0.0: expected > 0" in r.stderr

@@ -132,3 +132,17 @@ def test_cli_fit_performer(tmp_path):
     r = subprocess.run([sys.executable, "-m", "spherebody.cli", "animate", str(C / "bvh" / "mae_wave" / "ko_wave1.bvh"), "--fit-performer", "--size", "96x64", "-o", str(out)], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert "scale 1.00" in r.stdout and out.exists()
+
+
+def test_an_explicit_up_axis_agrees_with_the_skeleton_s():
+    """Both corpus BVH rigs are y-up: naming it gives the same world as reading it from the
+    spine (to the tilt of the rest spine); a wrong axis lays the body down."""
+    anim = TAKES["cmu-bvh"]()
+    auto, given, wrong = retarget(BODY, anim), retarget(BODY, anim, up="y"), retarget(BODY, anim, up="z")
+    angle = np.degrees(np.arccos(np.clip(np.dot(auto.world_from_capture[2], given.world_from_capture[2]), -1, 1)))
+    assert angle < 10, angle
+    assert abs(np.dot(wrong.world_from_capture[2], [0, 1, 0])) < 1e-9
+    with pytest.raises(ValueError, match="up axis 'w'"):
+        retarget(BODY, anim, up="w")
+    with pytest.raises(ValueError, match="along the hips"):
+        retarget(BODY, anim, up="x")

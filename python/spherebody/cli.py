@@ -328,11 +328,16 @@ def cmd_animate(args: argparse.Namespace) -> int:
         raise UsageError(f"{out}: expected an .mp4 file, or a folder for a PNG sequence")
     if args.slow <= 0:
         raise UsageError(f"--slow {args.slow}: expected > 0")
+    if args.duration is not None and not args.duration > 0:
+        raise UsageError(f"--duration {args.duration}: expected > 0 seconds")
     _refuse_overwrite_of_input(str(out), [p for p in (args.motion, args.asf, args.model, args.env, args.map, args.camera, args.over, args.markers) if p])
     take = _take(args, motion)
     if take.note:
         print(take.note)
     body = take.body
+    if args.duration is not None:  # stretch (or squeeze) time to this length of video
+        span = (len(take.rotations_wxyz) - 1) * take.frame_time_s
+        args.slow = args.duration / span if span > 0 else 1.0
     camera = markers = None
     if args.over:
         from .composite import read_image
@@ -488,6 +493,7 @@ def parser() -> argparse.ArgumentParser:
     ani.add_argument("--env", metavar="FILE", help="environment polygons: OBJ, environment JSON, or 'sample-cockpit'")
     ani.add_argument("--size", default="640x480", help="WIDTHxHEIGHT (even numbers for MP4)")
     ani.add_argument("--slow", type=float, default=1.0, help="play K times slower, with interpolated frames")
+    ani.add_argument("--duration", type=float, metavar="S", help="instead of --slow: stretch the take to S seconds of video")
     ani.add_argument("--fps", type=float, help="video frame rate (default: the file's, at most 60)")
     ani.add_argument("--no-contacts", action="store_true", help="no contact highlighting or listing")
     ani.add_argument("-o", "--output", required=True, help="OUT.mp4, or a folder for a PNG sequence")
@@ -498,7 +504,7 @@ def parser() -> argparse.ArgumentParser:
     ani.add_argument("--over", metavar="VIDEO_OR_PHOTO", help="superimpose on this video (frame by frame) or photograph; needs --camera")
     ani.add_argument("--markers", metavar="FILE.c3d", help="draw these C3D markers as green spheres in the same camera")
     ani.add_argument("--fit-performer", action="store_true", help="rebuild the default body at the performer's size (legs as long as the capture's)")
-    ani.add_argument("--up", choices=("y", "z"), help="with --skeleton: the file's up axis (default: the rest skeleton's taller axis)")
+    ani.add_argument("--up", choices=("y", "z"), help="the file's up axis (default: read from the rest skeleton)")
     ani.set_defaults(func=cmd_animate)
 
     fit = sub.add_parser("fit", help="fit spheres to a mesh (OBJ, STL, PLY) or cross-sections (JSON) and print the metrics")

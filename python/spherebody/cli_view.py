@@ -78,7 +78,7 @@ def add_parsers(sub) -> None:
         p.add_argument("--units", choices=("auto", *UNITS), default="auto", help="BVH length unit")
         p.add_argument("--map", metavar="FILE", help="joint map JSON (spherebody.rigmap)")
         p.add_argument("--skeleton", action="store_true", help="draw the files' own skeletons as spheres")
-        p.add_argument("--up", choices=("y", "z"), help="with --skeleton: the files' up axis")
+        p.add_argument("--up", choices=("y", "z"), help="the files' up axis (default: read from the rest skeleton)")
         p.add_argument("--fit-performer", action="store_true", help="rebuild the default body at each performer's size")
         p.add_argument("--sex", choices=("male", "female"), default="male", help="the default body's sex (default male)")
         p.add_argument("--spacing", type=float, default=1.0, metavar="M", help="several bodies: this far apart, side by side (default 1 m)")

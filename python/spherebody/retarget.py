@@ -151,6 +151,16 @@ def detect_rig(anim: Animation) -> str:
     return best
 
 
+def _axis(name: str) -> np.ndarray:
+    axes = {"x": 0, "y": 1, "z": 2}
+    sign, letter = (-1.0, name[1:]) if name.startswith("-") else (1.0, name.lstrip("+"))
+    if letter not in axes:
+        raise ValueError(f"up axis '{name}': expected x, y or z (optionally signed: -y)")
+    v = np.zeros(3)
+    v[axes[letter]] = sign
+    return v
+
+
 def _normalize(v: np.ndarray) -> np.ndarray:
     return v / np.linalg.norm(v, axis=-1, keepdims=True)
 
@@ -182,7 +192,10 @@ class Retargeted:
         return body.forward_batch(self.rotations_wxyz, translations=self.translations, **kw)
 
 
-def retarget(body: Body, anim: Animation, rig: str | None = None, mapping: dict | None = None) -> Retargeted:
+def retarget(body: Body, anim: Animation, rig: str | None = None, mapping: dict | None = None, up: str | None = None) -> Retargeted:
+    """`anim` on `body` by segment orientation in the world (module docstring). `up` ("x",
+    "y", "z", or "-y" etc.) names the file's up axis; by default it is read from the rest
+    skeleton (along the spine)."""
     rig = rig or ("custom" if mapping else detect_rig(anim))
     table = mapping or rig_map(rig)
     points = _points(anim)
@@ -197,9 +210,15 @@ def retarget(body: Body, anim: Animation, rig: str | None = None, mapping: dict 
         if np.linalg.norm(rest[points[b]] - rest[points[a]]) < 1e-9:
             raise ValueError(f"map entry {seg}: '{a}' and '{b}' coincide in the rest skeleton; choose points apart")
     hips = {s: points[table[f"{s}_thigh"][1]] for s in _SIDES}
-    up = _normalize(rest[points[table["pelvis"][2]]] - rest[points[table["pelvis"][1]]])
+    if up is None:
+        up = _normalize(rest[points[table["pelvis"][2]]] - rest[points[table["pelvis"][1]]])
+    else:
+        up = _axis(up)
     left = rest[hips["l"]] - rest[hips["r"]]
-    left = _normalize(left - up * np.dot(left, up))
+    left = left - up * np.dot(left, up)
+    if np.linalg.norm(left) < 1e-6 * max(np.linalg.norm(rest[hips["l"]] - rest[hips["r"]]), 1e-12):
+        raise ValueError("up axis: lies along the hips (left to right); expected the file's vertical axis")
+    left = _normalize(left)
     W = np.stack([np.cross(left, up), left, up])  # rows: body x (forward), y (left), z (up)
     # The body's rest: segment directions between its joints (or to its spheres' centroid).
     st = body.forward(body.pose())
@@ -312,13 +331,13 @@ def stature_m(body: Body) -> float:
     return float((s[:, 2] + s[:, 3]).max() - (s[:, 2] - s[:, 3]).min())
 
 
-def performer_body(anim: Animation, *, sex: str = "male", rig: str | None = None, mapping: dict | None = None) -> Body:
+def performer_body(anim: Animation, *, sex: str = "male", rig: str | None = None, mapping: dict | None = None, up: str | None = None) -> Body:
     """The default body rebuilt at the performer's size: its stature scaled so that its legs
     (hip to ankle) are as long as the capture's, its mass with the same body-mass index, and
     its spheres fitted anew at that size. Retargeting onto it then needs (almost) no scaling
     of the root's path."""
     reference = Body.default(sex=sex)
-    r = retarget(reference, anim, rig=rig, mapping=mapping)
+    r = retarget(reference, anim, rig=rig, mapping=mapping, up=up)
     factor = 1.0 / r.scale
     stature = stature_m(reference) * factor
     if not 1.2 <= stature <= 2.3:

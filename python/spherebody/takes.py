@@ -88,9 +88,9 @@ def on_body(
             if fit_performer:
                 if strict:
                     raise UsageError("--fit-performer rebuilds the default body; it cannot resize a model file")
-                body = performer_body(anim, sex=sex, mapping=mapping)
+                body = performer_body(anim, sex=sex, mapping=mapping, up=up)
             try:
-                r = retarget(body, anim, mapping=mapping)
+                r = retarget(body, anim, mapping=mapping, up=up)
             except ValueError as e:
                 if strict or mapping:
                     raise
