@@ -84,13 +84,14 @@ export class Controls {
 
   frameChanged(f: number): void {
     const t = this.app.timeline;
-    this.scrub.value = String(f);
-    $("time").textContent = t.label();
-    this.play.textContent = t.playing ? "pause" : "play";
-    // While playing, the list is rebuilt at most 10 times a second (the DOM costs more than a frame).
+    // While playing, the bar and the list follow at most 10 times a second: repainting the
+    // page costs more than drawing a frame where WebGL runs on the CPU (measured).
     const now = performance.now();
     if (t.playing && now - this.listedAt < 100) return;
     this.listedAt = now;
+    this.scrub.value = String(f);
+    $("time").textContent = t.label();
+    this.play.textContent = t.playing ? "pause" : "play";
     const rows = this.app.data.contactsAt(f);
     const multi = this.app.data.bodies.length > 1;
     $("contacts").replaceChildren(
@@ -114,6 +115,7 @@ export class Controls {
 
   private togglePlay(): void {
     this.app.timeline.toggle();
+    this.listedAt = 0;
     this.frameChanged(this.app.timeline.frame);
   }
 

@@ -16,10 +16,10 @@ in float radius;
 in vec3 color;
 in float state;
 uniform bool orthographic;
-out vec3 vCenter;
-out float vRadius;
-out vec3 vColor;
-out float vState;
+flat out vec3 vCenter;
+flat out float vRadius;
+flat out vec3 vColor;
+flat out float vState;
 out vec3 vPos;
 void main() {
   vState = state;
@@ -53,10 +53,10 @@ uniform vec2 cue; // view-space distances at which depth cueing is brightest and
 uniform vec3 highlightColor;
 uniform vec3 selectedColor;
 uniform vec3 lightDir; // view space, towards the light
-in vec3 vCenter;
-in float vRadius;
-in vec3 vColor;
-in float vState;
+flat in vec3 vCenter;
+flat in float vRadius;
+flat in vec3 vColor;
+flat in float vState;
 in vec3 vPos;
 out vec4 outColor;
 float cueAt(float dist) { return mix(1.0, 0.35, clamp((dist - cue.x) / max(cue.y - cue.x, 1e-6), 0.0, 1.0)); }
@@ -71,8 +71,10 @@ void main() {
   float t = -b - sqrt(h);
   vec3 hit = ro + t * rd;
   vec3 n = (hit - vCenter) / vRadius;
-  vec4 clip = projectionMatrix * vec4(hit, 1.0);
-  gl_FragDepth = 0.5 * (clip.z / clip.w) + 0.5;
+  // Window depth of the hit from the projection's z and w rows (no full matrix product).
+  float cz = projectionMatrix[2][2] * hit.z + projectionMatrix[3][2];
+  float cw = projectionMatrix[2][3] * hit.z + projectionMatrix[3][3];
+  gl_FragDepth = 0.5 * (cz / cw) + 0.5;
   bool highlighted = mod(floor(vState / 2.0), 2.0) > 0.5;
   bool selected = mod(floor(vState / 4.0), 2.0) > 0.5;
   vec3 base = selected ? selectedColor : highlighted ? highlightColor : vColor;
@@ -92,7 +94,9 @@ void main() {
   }
   float diffuse = max(dot(n, lightDir), 0.0);
   vec3 hv = normalize(lightDir - rd);
-  float spec = pow(max(dot(n, hv), 0.0), 40.0) * 0.25;
+  float sp = max(dot(n, hv), 0.0);
+  sp *= sp; sp *= sp; sp *= sp; sp *= sp; sp *= sp; // ^32, by squaring (cheaper than pow)
+  float spec = sp * 0.25;
   outColor = vec4(base * (0.28 + 0.72 * diffuse) + vec3(spec), 1.0);
 }`;
 
