@@ -62,6 +62,7 @@ class ViewScene:
         if not takes:
             raise ValueError("nothing to view: give at least one motion")
         self.environment = environment
+        self._encoded: bytes | None = None
         self.title = title or ", ".join(t.name for t in takes)
         self.frame_time_s, self.n_frames, series = _common_timeline(takes)
         names = [t.name for t in takes]
@@ -103,6 +104,7 @@ class ViewScene:
         return retained[seg].astype(np.uint8)
 
     def _derive(self, b: _Body) -> None:
+        self._encoded = None
         batch, mc = self._pose_frames(b, slice(None))
         b.derived = {"centers": batch.spheres[..., :3].astype(np.float32), "rotations": self._quats(batch), "rows": mc.rows(), "pairs": mc.frame_sphere_pairs()}
         b.derived["visible"] = self._visible(b)
@@ -132,6 +134,7 @@ class ViewScene:
                 raise ValueError(f"window {segments!r}: expected segment names from {', '.join(known)}")
         b.window = list(segments) if segments else None
         b.derived["visible"] = self._visible(b)
+        self._encoded = None
 
     def set_reference(self, body: int, segment: str | None, frame: int) -> None:
         """Hold `segment` where it is at `frame`; the rest of the body moves about it (the
@@ -204,7 +207,16 @@ class ViewScene:
     # --- the wire ----------------------------------------------------------------------
 
     def encode(self, *, patch: dict | None = None) -> bytes:
-        """The whole scene, or with `patch` only its frame (`patch['frame']`) of one body."""
+        """The whole scene, or with `patch` only its frame (`patch['frame']`) of one body.
+        The whole scene is encoded once per change (pages loading it again get the bytes)."""
+        if patch is None:
+            if self._encoded is None:
+                self._encoded = self._encode(None)
+            return self._encoded
+        self._encoded = None  # the patch changed the scene
+        return self._encode(patch)
+
+    def _encode(self, patch: dict | None) -> bytes:
         frames = slice(None) if patch is None else slice(patch["frame"], patch["frame"] + 1)
         n = self.n_frames if patch is None else 1
         arrays: list[tuple[str, int, np.ndarray]] = []
