@@ -157,6 +157,7 @@ def test_window_reference_and_joint_round_trip(server, take):
     ("/api/window", {"body": 0, "segments": ["tail"]}, "expected segment names"),
     ("/api/reference", {"body": 0, "segment": "tail", "frame": 0}, "reference 'tail'"),
     ("/api/nothing", {}, "not found"),
+    ("/api/video", {"camera": {"eye": [1, 0, 0]}}, "camera: expected an object with eye and target"),
 ])
 def test_bad_requests_get_a_message(server, path, payload, message):
     status, data, _ = request(server, "POST", path, body=payload)

@@ -141,6 +141,8 @@ class _Handler(BaseHTTPRequestHandler):
             self._error(e.status, str(e))
         except (ValueError, KeyError, TypeError) as e:
             self._error(HTTPStatus.BAD_REQUEST, str(e))
+        except FileNotFoundError as e:  # the page was not built
+            self._error(HTTPStatus.INTERNAL_SERVER_ERROR, str(e))
         except (BrokenPipeError, ConnectionResetError):
             pass
 
@@ -213,6 +215,8 @@ class _Handler(BaseHTTPRequestHandler):
             raise ValueError(f"video size {width}x{height}: expected at most {MAX_VIDEO_PIXELS} pixels")
         width, height = width // 2 * 2, height // 2 * 2
         cam = body.get("camera") or {}
+        if not isinstance(cam, dict) or "eye" not in cam or "target" not in cam:
+            raise ValueError("camera: expected an object with eye and target (and up, fov_deg or ortho_height_m)")
         camera = Camera.look_at(
             cam["eye"], cam["target"], up=cam.get("up", (0.0, 0.0, 1.0)), width=width, height=height,
             fov_deg=cam.get("fov_deg"), ortho_height_m=cam.get("ortho_height_m"),
