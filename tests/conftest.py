@@ -22,6 +22,14 @@ def corpus_dir() -> Path:
     env = os.environ.get("SPHEREBODY_CORPUS")
     return Path(env) if env else Path(__file__).resolve().parents[2] / "shared" / "corpus"
 
+def corpus_takes() -> list[tuple[Path, Path | None]]:
+    """Every motion take in the corpus: (BVH, None) and (AMC, its ASF)."""
+    c = corpus_dir()
+    takes = [(p, None) for p in sorted((c / "bvh").rglob("*.bvh"))]
+    takes += [(a, c / "asfamc" / (a.stem.rstrip("0123456789") + ".asf")) for a in sorted((c / "asfamc").glob("*.amc"))]
+    return takes
+
+
 settings.register_profile("project", max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "project"))
 

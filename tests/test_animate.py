@@ -13,7 +13,7 @@ import pytest
 
 import spherebody as sb
 import spherebody.animate as animate
-from conftest import corpus_dir
+from conftest import corpus_dir, corpus_takes
 from spherebody.demo import crossing_motion
 
 BIN = Path(sys.executable).parent / "spherebody"
@@ -89,14 +89,7 @@ def test_animate_errors_are_one_line(tmp_path):
     assert not list(tmp_path.iterdir())
 
 
-def _corpus_takes():
-    c = corpus_dir()
-    takes = [(p, None) for p in sorted((c / "bvh").rglob("*.bvh"))]
-    takes += [(a, c / "asfamc" / (a.stem.rstrip("0123456789") + ".asf")) for a in sorted((c / "asfamc").glob("*.amc"))]
-    return takes
-
-
-@pytest.mark.parametrize("path, asf", _corpus_takes(), ids=lambda v: getattr(v, "name", ""))
+@pytest.mark.parametrize("path, asf", corpus_takes(), ids=lambda v: getattr(v, "name", ""))
 def test_every_corpus_take_becomes_a_video_with_its_listing(tmp_path, path, asf):
     """One command per corpus file: the MP4 decodes to the frames the take spans at the
     video rate, the body is drawn, and the contact listing is written beside it."""

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import spherebody as sb
-from conftest import corpus_dir
+from conftest import corpus_dir, corpus_takes
 from spherebody.takes import Take, on_body
 from spherebody.viewer import ViewServer, scene_of, wire
 
@@ -194,14 +194,6 @@ def test_cli_refuses_a_remote_bind_and_bad_files(tmp_path):
     bad.write_text("HIERARCHY\nROOT hip\n{\n OFFSET 0 0 0\n CHANNELS 3 Xrotation Yrotation Zrotation\n}\nMOTION\nFrames: 5\nFrame Time: 0.1\n1 2 3\n")
     r = run_cli("export-html", str(bad), "-o", str(tmp_path / "v.html"))
     assert r.returncode == 2 and "bad.bvh:" in r.stderr and not (tmp_path / "v.html").exists()
-
-
-def corpus_takes():
-    c = corpus_dir()
-    out = [(p, None) for p in sorted((c / "bvh").rglob("*.bvh"))]
-    for amc in sorted((c / "asfamc").glob("*.amc")):
-        out.append((amc, c / "asfamc" / (amc.stem.rstrip("0123456789") + ".asf")))
-    return out
 
 
 @pytest.mark.parametrize("path, asf", corpus_takes(), ids=lambda v: v.name if hasattr(v, "name") else "")
