@@ -161,3 +161,18 @@ def test_view_command_plays_an_asf_amc_take(browser):
             assert page.errors == []
         finally:
             page.close()
+
+
+def test_screenshot_and_video_export_from_the_page(served):
+    with served.expect_download() as shot:
+        served.locator("#screenshot").click()
+    png = open(shot.value.path(), "rb").read()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n" and shot.value.suggested_filename.startswith("spherebody-frame-")
+    with served.expect_download(timeout=120_000) as video:
+        served.locator("#video").click()
+    import av
+
+    with av.open(video.value.path()) as f:
+        frame = next(f.decode(video=0))
+    box = served.locator("#view canvas").bounding_box()
+    assert (frame.width, frame.height) == (int(box["width"]) // 2 * 2, int(box["height"]) // 2 * 2)
