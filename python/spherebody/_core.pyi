@@ -230,6 +230,10 @@ class Motion:
 
 def display_name(segment: str) -> str: ...
 
+DIRECTION_NAMES: list[str]  # the segment directions, in the core's order
+DIRECTION_COS: float  # a direction is named within this cosine of the normal (cos 50°)
+POLYGON_COLOR: list[float]  # RGB of polygons without a colour of their own
+
 class Camera:
     @staticmethod
     def register(world: npt.ArrayLike, pixels: npt.ArrayLike, *, width: int, height: int) -> tuple[Camera, dict[str, Any]]: ...

@@ -58,17 +58,16 @@ class Background:
     def __init__(self, path: str | os.PathLike[str], width: int, height: int):
         import av
 
-        self.path = os.fspath(path)
         try:
-            self.container = av.open(self.path)
-            self.stream = self.container.streams.video[0]
-            self.decoder = self.container.decode(self.stream)
-            self.current = next(self.decoder)
+            self.container = av.open(os.fspath(path))
+            self.decoder = self.container.decode(self.container.streams.video[0])
+            first = next(self.decoder)
         except (av.error.FFmpegError, StopIteration, OSError, IndexError) as e:
             raise FileError(f"{path}: cannot read a video or image: {e}") from None
-        if (self.current.width, self.current.height) != (width, height):
-            raise FileError(f"{path}: the background is {self.current.width}×{self.current.height}; the camera is {width}×{height}")
-        self.image = self.current.to_ndarray(format="rgb24")
+        if (first.width, first.height) != (width, height):
+            self.container.close()
+            raise FileError(f"{path}: the background is {first.width}×{first.height}; the camera is {width}×{height}")
+        self.image = first.to_ndarray(format="rgb24")
         self.pending = None
 
     def frames(self, times_s: np.ndarray) -> np.ndarray:

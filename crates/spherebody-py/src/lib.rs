@@ -46,5 +46,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(rotation::quat_to_matrix, m)?)?;
     m.add_function(wrap_pyfunction!(rotation::quat_to_rotvec, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    // The naming and drawing constants other front ends (the browser viewer) must agree with.
+    m.add("DIRECTION_NAMES", spherebody_core::model::Direction::ALL.iter().map(|d| d.name()).collect::<Vec<_>>())?;
+    m.add("DIRECTION_COS", spherebody_core::naming::DIRECTION_COS)?;
+    m.add("POLYGON_COLOR", spherebody_core::raster::Style::default().polygon_color)?;
     Ok(())
 }

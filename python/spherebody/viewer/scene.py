@@ -10,15 +10,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .._core import Environment, contacts_over_motion, quat_from_euler
+from .._core import DIRECTION_COS, DIRECTION_NAMES, POLYGON_COLOR, Environment, contacts_over_motion, display_name, quat_from_euler
 from ..animate import resample
 from ..rotation import quat_from_matrix
 from ..takes import Take
 from . import wire
 
-DIRECTIONS = ("front", "back", "left", "right", "top", "bottom")
-DIRECTION_COS = 0.642_787_609_686_539_3  # the core's naming threshold, cos 50° (naming.rs)
-POLYGON_COLOR = (0.62, 0.6, 0.56)  # the core's default polygon colour (raster Style)
+DIRECTIONS = tuple(DIRECTION_NAMES)
 # Per-body base colours (sRGB 0..1); left-side segments warmer, right-side cooler.
 BODY_COLORS = [(0.80, 0.72, 0.62), (0.60, 0.72, 0.85), (0.72, 0.82, 0.62), (0.85, 0.65, 0.75), (0.78, 0.78, 0.60)]
 
@@ -85,15 +83,16 @@ class ViewScene:
             template.set_reference(b.reference, matrix=m[:3, :3].tolist(), position=m[:3, 3].tolist())
         return template
 
+    def _batch(self, b: _Body, frames: slice):
+        return b.take.body.forward_batch(b.rotations[frames], translations=b.translations[frames], template=self._template(b))
+
     def _pose_frames(self, b: _Body, frames: slice):
-        body = b.take.body
-        template = self._template(b)
-        batch = body.forward_batch(b.rotations[frames], translations=b.translations[frames], template=template)
+        """The frames posed, and their contacts."""
         mc = contacts_over_motion(
-            body, b.rotations[frames], translations=b.translations[frames], template=template,
+            b.take.body, b.rotations[frames], translations=b.translations[frames], template=self._template(b),
             env=self.environment, frame_time_s=self.frame_time_s,
         )
-        return batch, mc
+        return self._batch(b, frames), mc
 
     def _visible(self, b: _Body) -> np.ndarray:
         body = b.take.body
@@ -147,8 +146,7 @@ class ViewScene:
             names = b.take.body.segment_names
             if segment not in names:
                 raise ValueError(f"reference '{segment}': expected one of {', '.join(names)}")
-            batch, _ = self._pose_frames(b, slice(frame, frame + 1))
-            b.placement = batch.world_from_segment[0, names.index(segment)]
+            b.placement = self._batch(b, slice(frame, frame + 1)).world_from_segment[0, names.index(segment)]
             b.reference = segment
         self._derive(b)
 
@@ -232,7 +230,7 @@ class ViewScene:
             segs = body.segment_names
             bodies.append({
                 "name": b.name, "n_spheres": nsph, "first_sphere": first, "segments": segs,
-                "segment_labels": [_label(s) for s in segs], "joints": body.joint_names, "subparts": subparts,
+                "segment_labels": [display_name(s) for s in segs], "joints": body.joint_names, "subparts": subparts,
                 "directions": [[list(body.directions(s)[k]) for k in DIRECTIONS] for s in segs],
                 "reference": b.reference or self._template(b).reference, "window": b.window,
             })
@@ -280,7 +278,7 @@ class ViewScene:
             arrays += env_arrays
         header = {
             "kind": "scene" if patch is None else "patch", "title": self.title, "frame_time_s": self.frame_time_s,
-            "n_frames": self.n_frames, "direction_cos": DIRECTION_COS, "direction_names": list(DIRECTIONS),
+            "n_frames": self.n_frames, "direction_cos": DIRECTION_COS, "direction_names": list(DIRECTION_NAMES),
             "bodies": bodies, "polygons": polygons, "contact_lines": lines, "patch": patch,
         }
         return wire.encode(header, arrays)
@@ -316,12 +314,6 @@ def _index_names(names: list, table=None) -> tuple[list[str], np.ndarray]:
 def _starts(frames: np.ndarray, n: int) -> np.ndarray:
     """CSR offsets of rows sorted by frame: rows of frame f are starts[f]..starts[f+1]."""
     return np.searchsorted(frames, np.arange(n + 1), side="left")
-
-
-def _label(segment: str) -> str:
-    from .._core import display_name
-
-    return display_name(segment)
 
 
 def _colors(body, sphere_segment: np.ndarray, index: int) -> np.ndarray:
