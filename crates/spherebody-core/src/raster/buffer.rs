@@ -1,14 +1,22 @@
-//! The depth buffer shared by every solid mode. Each pixel keeps the key of its nearest fully
-//! covering fragment (the z-buffer) and up to `PARTIALS` nearest partially covering ones
-//! (anti-aliased edges), kept sorted. A key packs the depth (as order-preserving bits of an
-//! f32) above the item's geometric rank, so one integer comparison orders by depth and breaks
-//! ties the same way whatever order the items were drawn in. Only rows' touched ranges are
-//! cleared between frames. A pixel with more partial fragments than slots (many small
-//! spheres: toes, fingers far away) keeps the extra ones in an overflow list, so none is lost
-//! and the result still does not depend on drawing order.
+//! The depth buffer shared by every solid mode. Each pixel keeps its nearest fully covering
+//! fragment (the z-buffer: an f32 depth and the item's rank, in two arrays so that spans
+//! compare eight pixels at a time) and up to `PARTIALS` nearest partially covering ones
+//! (anti-aliased edges), kept sorted by key. A key packs the depth (as order-preserving bits
+//! of an f32) above the item's geometric rank, so one integer comparison orders by depth and
+//! breaks ties the same way whatever order the items were drawn in; the opaque arrays follow
+//! the same rule (nearer depth, then lower rank). Rows are padded to whole 8 × 8 tiles, each
+//! tile keeping an upper bound of its opaque depths (hierarchical z: a sphere wholly behind
+//! it skips the tile). Only rows' touched ranges are cleared between frames. A pixel with
+//! more partial fragments than slots (many small spheres: toes, fingers far away) keeps the
+//! extra ones in an overflow list, so none is lost and the result still does not depend on
+//! drawing order.
 
 pub(crate) const PARTIALS: usize = 3;
 pub(crate) const EMPTY: u64 = u64::MAX;
+/// Tile side (pixels) of the hierarchical z, and the lane count of the spans.
+pub(crate) const TILE: usize = 8;
+/// Rank of a pixel with no opaque fragment (its depth is +∞).
+pub(crate) const NO_RANK: u32 = u32::MAX;
 
 #[inline]
 pub(crate) fn key(depth: f32, rank: u32) -> u64 {
@@ -16,6 +24,12 @@ pub(crate) fn key(depth: f32, rank: u32) -> u64 {
     let b = depth.to_bits();
     let ordered = b ^ (((b as i32) >> 31) as u32 | 0x8000_0000);
     ((ordered as u64) << 32) | rank as u64
+}
+
+/// Whether (depth, rank) is in front of (d, r): nearer, or as near with a lower rank.
+#[inline(always)]
+pub(crate) fn wins(depth: f32, rank: u32, d: f32, r: u32) -> bool {
+    depth < d || (depth == d && rank < r)
 }
 
 #[inline]
@@ -33,38 +47,62 @@ pub(crate) fn key_rank(key: u64) -> u32 {
 pub(crate) struct Fragments {
     pub width: usize,
     pub height: usize,
-    pub opaque: Vec<u64>,
-    pub count: Vec<u8>,
-    pub partial: Vec<[(u64, f32); PARTIALS]>,
+    /// Row stride and padded height: whole tiles.
+    pub stride: usize,
+    pub tiles_x: usize,
+    /// The opaque fragment: depth (+∞ when none; −∞ in the padding) and rank.
+    pub depth: Vec<f32>,
+    pub rank: Vec<u32>,
+    /// Per pixel: 0 without partial fragments, else 1 + its entry in `partials` (a compact
+    /// pool in drawing order, so that a sphere's edge pixels stay close in memory).
+    pub slot: Vec<u32>,
+    pub partials: Vec<Partials>,
     /// Partial fragments beyond the slots: (pixel, key, coverage).
     pub overflow: Vec<(u32, u64, f32)>,
     /// Per row, the touched column range [lo, hi).
     pub rows: Vec<(u32, u32)>,
+    /// Per tile, an upper bound of its pixels' opaque depths (+∞ while one is uncovered).
+    pub tile_max: Vec<f32>,
+    /// Keep every bound at +∞: nothing is skipped (the tests compare both).
+    pub no_cull: bool,
 }
 
 impl Fragments {
     pub fn reset(&mut self, width: usize, height: usize) {
         if self.width != width || self.height != height {
+            let (stride, rows) = (width.div_ceil(TILE) * TILE, height.div_ceil(TILE) * TILE);
+            let mut depth = vec![f32::NEG_INFINITY; stride * rows];
+            for row in depth.chunks_exact_mut(stride).take(height) {
+                row[..width].fill(f32::INFINITY);
+            }
             *self = Fragments {
+                no_cull: self.no_cull,
                 width,
                 height,
-                opaque: vec![EMPTY; width * height],
-                count: vec![0; width * height],
-                partial: vec![[(EMPTY, 0.0); PARTIALS]; width * height],
+                stride,
+                tiles_x: stride / TILE,
+                depth,
+                rank: vec![NO_RANK; stride * rows],
+                slot: vec![0; stride * rows],
+                partials: Vec::new(),
                 overflow: Vec::new(),
                 rows: vec![(u32::MAX, 0); height],
+                tile_max: vec![f32::INFINITY; stride * rows / (TILE * TILE)],
             };
             return;
         }
         self.overflow.clear();
+        self.partials.clear();
         for (y, r) in self.rows.iter_mut().enumerate() {
             if r.0 < r.1 {
-                let (a, b) = (y * width + r.0 as usize, y * width + r.1 as usize);
-                self.opaque[a..b].fill(EMPTY);
-                self.count[a..b].fill(0);
+                let (a, b) = (y * self.stride + r.0 as usize, y * self.stride + r.1 as usize);
+                self.depth[a..b].fill(f32::INFINITY);
+                self.rank[a..b].fill(NO_RANK);
+                self.slot[a..b].fill(0);
             }
             *r = (u32::MAX, 0);
         }
+        self.tile_max.fill(f32::INFINITY);
     }
 
     #[inline]
@@ -74,30 +112,90 @@ impl Fragments {
         r.1 = r.1.max(x1 as u32);
     }
 
-    /// A partially covering fragment at pixel index `i`. `count` > PARTIALS marks a pixel
-    /// with overflow entries.
+    /// The opaque fragment of pixel `i` as a key (EMPTY when none).
     #[inline]
-    pub fn partial(&mut self, i: usize, key: u64, coverage: f32) {
-        if key >= self.opaque[i] {
+    pub fn opaque_key(&self, i: usize) -> u64 {
+        if self.rank[i] == NO_RANK {
+            EMPTY
+        } else {
+            key(self.depth[i], self.rank[i])
+        }
+    }
+
+    /// Keeps the nearer of pixel `i`'s opaque fragment and (depth, rank).
+    #[inline]
+    pub fn opaque(&mut self, i: usize, depth: f32, rank: u32) {
+        if wins(depth, rank, self.depth[i], self.rank[i]) {
+            self.depth[i] = depth;
+            self.rank[i] = rank;
+        }
+    }
+
+    /// Recomputes the depth bound of the tile at tile row `ty`, column `tx`.
+    #[inline]
+    pub fn update_tile(&mut self, tx: usize, ty: usize) {
+        if self.no_cull {
             return;
         }
-        let n = self.count[i] as usize;
-        let slots = &mut self.partial[i];
+        let mut m = [f32::NEG_INFINITY; TILE];
+        for y in 0..TILE {
+            let at = (ty * TILE + y) * self.stride + tx * TILE;
+            let row: &[f32; TILE] = self.depth[at..at + TILE].try_into().expect("tile row");
+            for l in 0..TILE {
+                m[l] = if row[l] > m[l] { row[l] } else { m[l] };
+            }
+        }
+        self.tile_max[ty * self.tiles_x + tx] = m.iter().fold(f32::NEG_INFINITY, |a, &b| if b > a { b } else { a });
+    }
+
+    /// A partially covering fragment at pixel index `i`. A count above PARTIALS marks a
+    /// pixel with overflow entries.
+    #[inline]
+    pub fn partial(&mut self, i: usize, key: u64, coverage: f32) {
+        if key >= self.opaque_key(i) {
+            return;
+        }
+        if self.slot[i] == 0 {
+            let mut p = Partials { count: 1, keys: [EMPTY; PARTIALS], cover: [0.0; PARTIALS] };
+            (p.keys[0], p.cover[0]) = (key, coverage);
+            self.partials.push(p);
+            self.slot[i] = self.partials.len() as u32;
+            return;
+        }
+        let p = &mut self.partials[self.slot[i] as usize - 1];
+        let n = p.count as usize;
         let kept = n.min(PARTIALS);
-        let at = slots[..kept].iter().position(|s| key < s.0).unwrap_or(kept);
+        let at = p.keys[..kept].iter().position(|&k| key < k).unwrap_or(kept);
         let evicted = if at == PARTIALS {
             Some((key, coverage))
         } else {
-            let last = (kept == PARTIALS).then(|| slots[PARTIALS - 1]);
-            slots.copy_within(at..kept.min(PARTIALS - 1), at + 1);
-            slots[at] = (key, coverage);
+            let last = (kept == PARTIALS).then(|| (p.keys[PARTIALS - 1], p.cover[PARTIALS - 1]));
+            let end = kept.min(PARTIALS - 1);
+            p.keys.copy_within(at..end, at + 1);
+            p.cover.copy_within(at..end, at + 1);
+            (p.keys[at], p.cover[at]) = (key, coverage);
             last
         };
+        p.count += 1;
         if let Some((k, c)) = evicted {
             self.overflow.push((i as u32, k, c));
         }
-        self.count[i] = (n + 1).min(255) as u8;
     }
+
+    /// Pixel `i`'s partial fragments: the count (overflow included) and the kept ones.
+    #[inline]
+    pub fn partials_of(&self, i: usize) -> Option<&Partials> {
+        let s = self.slot[i];
+        (s != 0).then(|| &self.partials[s as usize - 1])
+    }
+}
+
+/// The nearest partial fragments of one pixel, by key.
+#[derive(Clone, Copy)]
+pub(crate) struct Partials {
+    pub count: u32,
+    pub keys: [u64; PARTIALS],
+    pub cover: [f32; PARTIALS],
 }
 
 #[cfg(test)]
@@ -122,14 +220,14 @@ mod tests {
         for (d, c) in [(5.0, 0.1), (1.0, 0.2), (3.0, 0.3), (0.5, 0.4), (9.0, 0.5)] {
             f.partial(0, key(d, 0), c);
         }
-        let got: Vec<f32> = f.partial[0].iter().map(|s| key_depth(s.0)).collect();
+        let got: Vec<f32> = f.partials_of(0).unwrap().keys.iter().map(|&k| key_depth(k)).collect();
         assert_eq!(got, vec![0.5, 1.0, 3.0]);
         let mut rest: Vec<f32> = f.overflow.iter().map(|o| key_depth(o.1)).collect();
         rest.sort_by(f32::total_cmp);
         assert_eq!(rest, vec![5.0, 9.0]);
-        assert_eq!(f.count[0], 5);
-        f.opaque[0] = key(0.7, 0);
+        assert_eq!(f.partials_of(0).unwrap().count, 5);
+        f.opaque(0, 0.7, 0);
         f.partial(0, key(0.8, 0), 1.0);
-        assert_eq!(f.count[0], 5, "behind the opaque fragment: dropped");
+        assert_eq!(f.partials_of(0).unwrap().count, 5, "behind the opaque fragment: dropped");
     }
 }

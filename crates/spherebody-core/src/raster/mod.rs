@@ -5,29 +5,32 @@
 //! the true ellipse). Item order never changes the image: depth ties go to a rank that depends
 //! only on each item's geometry and colour.
 
+mod buffer;
 pub mod camera;
 pub mod coverage;
-pub mod register;
-mod buffer;
+mod disks;
 mod ellipse;
+mod lanes;
 mod lines;
 mod outline;
 mod polygons;
+pub mod register;
 mod resolve;
 mod spheres;
 mod svg;
+#[cfg(test)]
+mod tests;
 pub mod yuv;
 
 use crate::collide::Polygon;
 use crate::error::{Error, Result};
 use buffer::Fragments;
 use camera::Camera;
-use coverage::CircleCoverage;
 use ellipse::SphereImage;
 use glam::DVec3;
 use lines::LineBuffer;
 use polygons::{PolygonScratch, ProjectedPolygon};
-use spheres::Fill;
+use spheres::{Fill, SphereScratch};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Mode {
@@ -109,7 +112,8 @@ enum Item {
 pub struct Renderer {
     frags: Fragments,
     lines: LineBuffer,
-    cov: CircleCoverage,
+    pub(crate) sphere_scratch: SphereScratch,
+    disk_scratch: disks::DiskScratch,
     poly: PolygonScratch,
     images: Vec<SphereImage>,
     /// Input index of each image.
@@ -126,6 +130,8 @@ pub struct Renderer {
     near_first: Vec<u32>,
     /// Depth range of the scene, for depth cueing.
     depth_range: (f64, f64),
+    /// Only the portable code (the tests compare it with the AVX2 forms).
+    portable: bool,
 }
 
 fn check(cam: &Camera, scene: &Scene, style: &Style) -> Result<()> {
@@ -161,6 +167,20 @@ fn geometry_hash(s: &[f64; 4], c: [f64; 3]) -> u64 {
 impl Renderer {
     pub fn new() -> Renderer {
         Renderer::default()
+    }
+
+    /// A renderer that runs only the portable loops.
+    #[cfg(test)]
+    pub(crate) fn portable() -> Renderer {
+        Renderer { portable: true, ..Renderer::default() }
+    }
+
+    /// A renderer that skips no tile.
+    #[cfg(test)]
+    pub(crate) fn without_culling() -> Renderer {
+        let mut r = Renderer::default();
+        r.frags.no_cull = true;
+        r
     }
 
     /// Projects the scene and ranks its items (shared by raster and SVG output).
@@ -246,23 +266,17 @@ impl Renderer {
             return Err(Error::value(format!("output has {} bytes; expected {}×{}×4", out.len(), cam.height, cam.width)));
         }
         self.prepare(cam, scene, style)?;
-        let bg = [to_u8(style.background[0]), to_u8(style.background[1]), to_u8(style.background[2]), 255];
-        out[..4].copy_from_slice(&bg);
-        let mut filled = 4;
-        while filled < out.len() {
-            let n = filled.min(out.len() - filled);
-            out.copy_within(..n, filled);
-            filled += n;
-        }
         if mode.is_line_drawing() {
+            resolve::fill(out, [to_u8(style.background[0]), to_u8(style.background[1]), to_u8(style.background[2]), 255]);
             self.draw_lines(cam, scene, mode, style);
             let colors: Vec<[f64; 3]> = self.items.iter().map(|i| i.1).collect();
             self.lines.resolve(style.background, |rank| colors[rank as usize], out);
             return Ok(());
         }
         self.frags.reset(cam.width, cam.height);
+        self.sphere_scratch.simd = if self.portable { lanes::Simd::portable() } else { lanes::Simd::detect() };
         #[cfg(target_arch = "x86_64")]
-        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+        if !self.portable && std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
             // SAFETY: the CPU has the features the function is compiled for.
             unsafe { self.draw_solid_avx2(cam, mode, style, out) };
             return Ok(());
@@ -280,13 +294,33 @@ impl Renderer {
             Mode::ExactDisks => Fill::Exact,
             _ => Fill::Antialiased,
         };
-        // Nearest first, so that most hidden edges are rejected before their coverage is
-        // computed (the image does not depend on the order).
-        for &i in &self.near_first {
-            spheres::draw(&mut self.frags, &self.images[i as usize], self.image_rank[i as usize], fill, &mut self.cov);
+        // Nearest first, so that the tiles' depth bounds reject most hidden pixels early; the
+        // covered pixels of every item before any anti-aliased edge, so that hidden edges
+        // fail the depth test before their coverage is computed (the image does not depend on
+        // the order).
+        self.sphere_scratch.clear();
+        self.disk_scratch.clear();
+        let simd = self.sphere_scratch.simd;
+        for (slot, &i) in self.near_first.iter().enumerate() {
+            let (img, rank) = (&self.images[i as usize], self.image_rank[i as usize]);
+            if img.is_orthographic() {
+                disks::draw_covered(&mut self.frags, img, rank, fill, simd, &mut self.disk_scratch, slot);
+            } else {
+                spheres::draw_covered(&mut self.frags, img, rank, fill, &mut self.sphere_scratch, slot);
+            }
         }
         for (p, &rank) in self.projected.iter().zip(&self.polygon_rank) {
             polygons::draw(&mut self.frags, cam, p, rank, mode == Mode::Disks, fill == Fill::Antialiased, &mut self.poly);
+        }
+        if fill == Fill::Antialiased {
+            for (slot, &i) in self.near_first.iter().enumerate() {
+                let (img, rank) = (&self.images[i as usize], self.image_rank[i as usize]);
+                if img.is_orthographic() {
+                    disks::draw_edges(&mut self.frags, img, rank, &mut self.disk_scratch, slot);
+                } else {
+                    spheres::draw_edges(&mut self.frags, img, rank, &mut self.sphere_scratch, slot);
+                }
+            }
         }
         resolve::resolve(self, cam, mode, style, out);
     }

@@ -147,10 +147,7 @@ pub(crate) fn draw(buf: &mut Fragments, cam: &Camera, poly: &ProjectedPolygon, r
     }
     let y0 = ylo.floor().clamp(0.0, h as f64) as usize;
     let y1 = ((yhi.floor() + 1.0).clamp(0.0, h as f64)) as usize;
-    let flat = constant.then(|| {
-        let z = poly.camera_points.iter().map(|p| p.z).fold(f64::INFINITY, f64::min);
-        key(z as f32, rank)
-    });
+    let flat = constant.then(|| poly.camera_points.iter().map(|p| p.z).fold(f64::INFINITY, f64::min) as f32);
     let n = pts.len();
     for py in y0..y1 {
         let v = py as f64 + 0.5;
@@ -198,12 +195,12 @@ pub(crate) fn draw(buf: &mut Fragments, cam: &Camera, poly: &ProjectedPolygon, r
             }
             s.edges = merged;
         }
-        let row = py * w;
+        let row = py * buf.stride;
         let mut touched = (usize::MAX, 0);
         let fill = |buf: &mut Fragments, a: usize, b: usize| {
             for px in a..b {
-                let k = flat.unwrap_or_else(|| key(poly.depth(cam, px as f64 + 0.5, v) as f32, rank));
-                buf.opaque[row + px] = buf.opaque[row + px].min(k);
+                let z = flat.unwrap_or_else(|| poly.depth(cam, px as f64 + 0.5, v) as f32);
+                buf.opaque(row + px, z, rank);
             }
         };
         for pair in s.xs.chunks_exact(2) {
@@ -230,11 +227,11 @@ pub(crate) fn draw(buf: &mut Fragments, cam: &Camera, poly: &ProjectedPolygon, r
                 if c <= 0.0 {
                     continue;
                 }
-                let k = flat.unwrap_or_else(|| key(poly.depth(cam, px as f64 + 0.5, v) as f32, rank));
+                let z = flat.unwrap_or_else(|| poly.depth(cam, px as f64 + 0.5, v) as f32);
                 if c >= 1.0 {
-                    buf.opaque[row + px] = buf.opaque[row + px].min(k);
+                    buf.opaque(row + px, z, rank);
                 } else {
-                    buf.partial(row + px, k, c as f32);
+                    buf.partial(row + px, key(z, rank), c as f32);
                 }
             }
         }

@@ -3,9 +3,10 @@
 //! behind). Grey level by depth (the seed's depth cueing: closer lighter); in the shaded mode,
 //! Lambert lighting from the per-pixel normal (free on a sphere, the plane's on a polygon).
 
-use super::buffer::{key_depth, key_rank, EMPTY, PARTIALS};
+use super::buffer::{key_depth, key_rank, EMPTY, NO_RANK, PARTIALS, TILE};
 use super::camera::Camera;
-use super::{Item, Mode, Renderer, Style};
+use super::lanes::{plain_pixels, Palette};
+use super::{to_u8, Item, Mode, Renderer, Style};
 use glam::DVec3;
 
 #[inline(always)]
@@ -33,65 +34,118 @@ pub(super) fn resolve(r: &Renderer, cam: &Camera, mode: Mode, style: &Style, out
         [c[0] * lit, c[1] * lit, c[2] * lit]
     };
     let bg = style.background.map(|c| c as f32);
+    let bg_px = style.background.map(to_u8);
+    let bg_px = [bg_px[0], bg_px[1], bg_px[2], 255];
     let f = &r.frags;
     let mut overflow = f.overflow.clone();
     overflow.sort_unstable_by(|a, b| (a.0, a.1).cmp(&(b.0, b.1)));
     let mut next = 0;
     let mut many: Vec<(u64, f32)> = Vec::new();
-    for (py, &(lo, hi)) in f.rows.iter().enumerate() {
-        if lo >= hi {
-            continue;
+    // Unshaded pixels with an opaque fragment and no partial one, eight at a time.
+    let plain = mode != Mode::Shaded;
+    let palette = Palette { red: colors.iter().map(|c| c[0]).collect(), green: colors.iter().map(|c| c[1]).collect(), blue: colors.iter().map(|c| c[2]).collect(), z_near: zn as f32, span, near, far };
+    // One pixel, whatever its fragments.
+    let mut pixel = |i: usize, px: usize, py: usize| -> [u8; 4] {
+        let opaque = f.opaque_key(i);
+        let kept = f.partials_of(i);
+        let n = kept.map_or(0, |p| p.count as usize);
+        if opaque == EMPTY && n == 0 {
+            return bg_px;
         }
-        for px in lo as usize..hi as usize {
-            let i = py * w + px;
-            let opaque = f.opaque[i];
-            let n = f.count[i] as usize;
-            if opaque == EMPTY && n == 0 {
+        let color = if opaque == EMPTY { bg } else { shade(opaque, px, py) };
+        many.clear();
+        if let Some(p) = kept {
+            many.extend(p.keys.iter().zip(&p.cover).take(n.min(PARTIALS)).map(|(&k, &c)| (k, c)));
+        }
+        if n > PARTIALS {
+            // All of this pixel's partial fragments, in key order.
+            while next < overflow.len() && (overflow[next].0 as usize) < i {
+                next += 1;
+            }
+            while next < overflow.len() && overflow[next].0 as usize == i {
+                many.push((overflow[next].1, overflow[next].2));
+                next += 1;
+            }
+            many.sort_unstable_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+        }
+        // Front to back. Consecutive partial fragments of one part (a segment's
+        // overlapping spheres along a silhouette) are one surface: their edges nest, so
+        // their union covers the largest of their areas; different parts cover each
+        // other ("over"). Accumulated with premultiplied colour and transmittance.
+        let (mut acc, mut trans) = ([0.0f32; 3], 1.0f32);
+        let mut group: Option<(u32, f32, [f32; 3])> = None; // part, coverage, colour
+        for &(k, a) in many.iter().filter(|f| f.0 < opaque) {
+            let part = r.part_of_rank[key_rank(k) as usize];
+            match &mut group {
+                Some(g) if g.0 == part => g.1 = g.1.max(a),
+                _ => {
+                    if let Some((_, ga, gc)) = group.take() {
+                        (0..3).for_each(|c| acc[c] += trans * ga * gc[c]);
+                        trans *= 1.0 - ga;
+                    }
+                    group = Some((part, a, shade(k, px, py)));
+                }
+            }
+        }
+        if let Some((_, ga, gc)) = group {
+            (0..3).for_each(|c| acc[c] += trans * ga * gc[c]);
+            trans *= 1.0 - ga;
+        }
+        let color = [acc[0] + trans * color[0], acc[1] + trans * color[1], acc[2] + trans * color[2]];
+        quantize(color)
+    };
+    let simd = r.sphere_scratch.simd;
+    // Whole chunks of eight from the touched range's tile boundary; pixels of a chunk outside
+    // the range are empty (background).
+    let chunks_end = w / TILE * TILE;
+    for (py, &(lo, hi)) in f.rows.iter().enumerate() {
+        let out_row = &mut out[py * w * 4..(py + 1) * w * 4];
+        let (lo, hi) = if lo < hi { (lo as usize, hi as usize) } else { (w, w) };
+        let a = (lo / TILE * TILE).min(chunks_end);
+        let b = hi.div_ceil(TILE).saturating_mul(TILE).min(chunks_end).max(a);
+        fill(&mut out_row[..a * 4], bg_px);
+        for px in (a..b).step_by(TILE) {
+            let i = py * f.stride + px;
+            let ranks: &[u32; TILE] = f.rank[i..i + TILE].try_into().expect("tile row");
+            let slots: &[u32; TILE] = f.slot[i..i + TILE].try_into().expect("tile row");
+            let chunk = &mut out_row[px * 4..(px + TILE) * 4];
+            let plain_lanes = (0..TILE).filter(|&l| plain && slots[l] == 0 && ranks[l] != NO_RANK).count();
+            if slots.iter().all(|&s| s == 0) && ranks.iter().all(|&k| k == NO_RANK) {
+                fill(chunk, bg_px);
                 continue;
             }
-            let color = if opaque == EMPTY { bg } else { shade(opaque, px, py) };
-            let mut fragments = &f.partial[i][..n.min(PARTIALS)];
-            if n > PARTIALS {
-                // All of this pixel's partial fragments, in key order.
-                many.clear();
-                many.extend_from_slice(fragments);
-                while next < overflow.len() && (overflow[next].0 as usize) < i {
-                    next += 1;
-                }
-                while next < overflow.len() && overflow[next].0 as usize == i {
-                    many.push((overflow[next].1, overflow[next].2));
-                    next += 1;
-                }
-                many.sort_unstable_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
-                fragments = &many;
+            if plain_lanes > 0 {
+                let depth: &[f32; TILE] = f.depth[i..i + TILE].try_into().expect("tile row");
+                plain_pixels(simd, &palette, depth, &ranks.map(|k| if k == NO_RANK { 0 } else { k }), chunk);
             }
-            // Front to back. Consecutive partial fragments of one part (a segment's
-            // overlapping spheres along a silhouette) are one surface: their edges nest, so
-            // their union covers the largest of their areas; different parts cover each
-            // other ("over"). Accumulated with premultiplied colour and transmittance.
-            let (mut acc, mut trans) = ([0.0f32; 3], 1.0f32);
-            let mut group: Option<(u32, f32, [f32; 3])> = None; // part, coverage, colour
-            for &(k, a) in fragments.iter().filter(|f| f.0 < opaque) {
-                let part = r.part_of_rank[key_rank(k) as usize];
-                match &mut group {
-                    Some(g) if g.0 == part => g.1 = g.1.max(a),
-                    _ => {
-                        if let Some((_, ga, gc)) = group.take() {
-                            (0..3).for_each(|c| acc[c] += trans * ga * gc[c]);
-                            trans *= 1.0 - ga;
-                        }
-                        group = Some((part, a, shade(k, px, py)));
-                    }
+            if plain_lanes < TILE {
+                for l in (0..TILE).filter(|&l| !(plain && slots[l] == 0 && ranks[l] != NO_RANK)) {
+                    chunk[4 * l..4 * l + 4].copy_from_slice(&pixel(i + l, px + l, py));
                 }
             }
-            if let Some((_, ga, gc)) = group {
-                (0..3).for_each(|c| acc[c] += trans * ga * gc[c]);
-                trans *= 1.0 - ga;
-            }
-            let color = [acc[0] + trans * color[0], acc[1] + trans * color[1], acc[2] + trans * color[2]];
-            // `as` saturates: no clamp needed.
-            let px = [(color[0] * 255.0 + 0.5) as u8, (color[1] * 255.0 + 0.5) as u8, (color[2] * 255.0 + 0.5) as u8, 255];
-            out[i * 4..i * 4 + 4].copy_from_slice(&px);
         }
+        // The end of the range past the last whole chunk, then the background.
+        let c = hi.max(b);
+        for px in b..c {
+            out_row[px * 4..px * 4 + 4].copy_from_slice(&pixel(py * f.stride + px, px, py));
+        }
+        fill(&mut out_row[c * 4..], bg_px);
     }
+}
+
+/// 0..1 to 0..255, rounded; `as` saturates, so no clamp is needed.
+#[inline(always)]
+fn quantize(c: [f32; 3]) -> [u8; 4] {
+    [(c[0] * 255.0 + 0.5) as u8, (c[1] * 255.0 + 0.5) as u8, (c[2] * 255.0 + 0.5) as u8, 255]
+}
+
+/// Fills RGBA8 pixels with one colour.
+#[inline(always)]
+pub(super) fn fill(out: &mut [u8], px: [u8; 4]) {
+    // SAFETY: any bytes are a valid u32; the unaligned ends are written bytewise.
+    let (head, words, tail) = unsafe { out.align_to_mut::<u32>() };
+    let k = head.len() % 4;
+    head.iter_mut().zip(px.iter().cycle()).for_each(|(b, &p)| *b = p);
+    words.fill(u32::from_ne_bytes([px[k], px[(k + 1) % 4], px[(k + 2) % 4], px[(k + 3) % 4]]));
+    tail.iter_mut().zip(px.iter().cycle().skip(k)).for_each(|(b, &p)| *b = p);
 }

@@ -1,12 +1,19 @@
-//! Spheres into the depth buffer, row by row. A pixel belongs to a solid disk when its centre
-//! is inside the image ellipse (the chord of its row); with anti-aliasing, pixels whose square
-//! lies wholly inside (all four corners: the image is convex) are opaque and the others on
-//! the row's extent get their exact covered area. Depth is the sphere's frontmost point (the
+//! Spheres into the depth buffer. A pixel belongs to a solid disk when its centre is inside
+//! the image ellipse (the chord of its row); with anti-aliasing, pixels whose square lies
+//! wholly inside (all four corners: the image is convex) are opaque and the others on the
+//! row's extent get their exact covered area. Depth is the sphere's frontmost point (the
 //! seed) or the exact surface depth along the pixel's ray.
+//!
+//! Each sphere's row spans are found once; the image is then walked tile by tile (8 × 8).
+//! A tile whose opaque depths are all nearer than the sphere's nearest point over the tile
+//! is skipped whole (hierarchical z: drawn nearest first, most of a body's hidden surface
+//! never reaches the per-pixel work). Inside a tile a row's covered pixels are eight lanes
+//! of one depth comparison (orthographic depth in f32, so that it vectorises).
 
-use super::buffer::{key, Fragments};
+use super::buffer::{key, wins, Fragments, TILE};
 use super::coverage::{disk_polygon_area, CircleCoverage};
 use super::ellipse::SphereImage;
+use super::lanes::{depth_test, lane_bits, RowDepth, Simd};
 use glam::DVec2;
 
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
@@ -16,9 +23,37 @@ pub(crate) enum Fill {
     Antialiased,
 }
 
+/// One row of a sphere's image: pixels [ca, cb) are touched and [fa, fb) are covered (their
+/// square wholly inside with anti-aliasing, their centre inside otherwise); the rest of
+/// [ca, cb) are edge pixels.
+#[derive(Clone, Copy, Default)]
+pub(super) struct RowSpan {
+    pub ca: usize,
+    pub cb: usize,
+    pub fa: usize,
+    pub fb: usize,
+}
+
+/// Per-sphere scratch, reused across spheres and frames.
+#[derive(Default)]
+pub(crate) struct SphereScratch {
+    /// Every sphere's row spans, and where each sphere's start (with its first row).
+    rows: Vec<RowSpan>,
+    starts: Vec<(usize, usize)>,
+    cov: CircleCoverage,
+    pub simd: Simd,
+}
+
+impl SphereScratch {
+    pub fn clear(&mut self) {
+        self.rows.clear();
+        self.starts.clear();
+    }
+}
+
 /// Pixel index range [a, b) of centres px + ½ within [l, r], clipped to [x0, x1).
 #[inline]
-fn centre_span(l: f64, r: f64, x0: usize, x1: usize) -> (usize, usize) {
+pub(super) fn centre_span(l: f64, r: f64, x0: usize, x1: usize) -> (usize, usize) {
     let a = (l - 0.5).ceil().max(x0 as f64);
     let b = ((r - 0.5).floor() + 1.0).min(x1 as f64);
     if a < b {
@@ -29,101 +64,214 @@ fn centre_span(l: f64, r: f64, x0: usize, x1: usize) -> (usize, usize) {
 }
 
 #[inline(always)]
-pub(crate) fn draw(buf: &mut Fragments, img: &SphereImage, rank: u32, fill: Fill, cov: &mut CircleCoverage) {
-    let Some(bx @ (x0, x1, y0, y1)) = img.pixel_box(buf.width, buf.height) else { return };
-    let w = buf.width;
-    if fill == Fill::Antialiased && img.is_orthographic() {
-        cov.prepare(img.center.x, img.center.y, 1.0 / img.l[0], bx);
+fn row_span(img: &SphereImage, py: usize, x0: usize, x1: usize, antialiased: bool) -> RowSpan {
+    if !antialiased {
+        let Some((l, r)) = img.chord(py as f64 + 0.5) else {
+            return RowSpan::default();
+        };
+        let (a, b) = centre_span(l, r, x0, x1);
+        return RowSpan { ca: a, cb: b, fa: a, fb: b };
     }
-    let constant = key(img.depth(0.0, 0.0, true) as f32, rank);
-    for py in y0..y1 {
-        let row = py * w;
-        if fill != Fill::Antialiased {
-            let Some((l, r)) = img.chord(py as f64 + 0.5) else { continue };
-            let (a, b) = centre_span(l, r, x0, x1);
+    let (top, bottom) = (py as f64, py as f64 + 1.0);
+    let Some((lo, hi)) = img.strip_extent(top, bottom) else {
+        return RowSpan::default();
+    };
+    let ca = (lo.floor().max(x0 as f64)) as usize;
+    let cb = ((hi.floor() + 1.0).min(x1 as f64)) as usize;
+    if ca >= cb {
+        return RowSpan::default();
+    }
+    // Fully covered squares: inside both boundary chords.
+    let (fa, fb) = match (img.chord(top), img.chord(bottom)) {
+        (Some((l0, r0)), Some((l1, r1))) => {
+            let a = l0.max(l1).ceil().max(ca as f64);
+            let b = (r0.min(r1).floor()).min(cb as f64);
+            if a < b {
+                (a as usize, b as usize)
+            } else {
+                (ca, ca)
+            }
+        }
+        _ => (ca, ca),
+    };
+    RowSpan { ca, cb, fa, fb }
+}
+
+/// The nearest depth the sphere can have over the pixel squares of tile (tx, ty), less a
+/// margin for the rounding of the per-pixel f32 depths; None when it does not reach them.
+#[inline(always)]
+pub(super) fn tile_nearest(img: &SphereImage, fill: Fill, tx: usize, ty: usize) -> Option<f64> {
+    let front = img.c.z - img.r;
+    let margin = 1e-3 * img.r + 1e-6 * img.c.z.abs();
+    if fill == Fill::Constant {
+        return Some(front as f32 as f64);
+    }
+    if !img.is_orthographic() {
+        return Some(front - margin);
+    }
+    let rp = 1.0 / img.l[0];
+    let (x0, y0) = ((tx * TILE) as f64, (ty * TILE) as f64);
+    let qx = img.center.x.clamp(x0, x0 + TILE as f64) - img.center.x;
+    let qy = img.center.y.clamp(y0, y0 + TILE as f64) - img.center.y;
+    let h2 = rp * rp - qx * qx - qy * qy;
+    (h2 > 0.0).then(|| img.c.z - h2.sqrt() * (img.r * img.l[0]) - margin)
+}
+
+/// The sphere's depth over the tile row starting at pixel `px0` of row `py`.
+#[inline(always)]
+fn row_depth(img: &SphereImage, fill: Fill, constant: f32, px0: usize, py: usize) -> RowDepth {
+    if fill == Fill::Constant {
+        return RowDepth::Constant(constant);
+    }
+    let rp = 1.0 / img.l[0];
+    let dv = (py as f64 + 0.5 - img.center.y) as f32;
+    RowDepth::Ortho { u0: (px0 as f64 + 0.5 - img.center.x) as f32, base: (rp * rp) as f32 - dv * dv, cz: img.c.z as f32, inv: (img.r / rp) as f32 }
+}
+
+/// Pass 1 of a sphere: its row spans (kept in the scratch under `slot` for pass 2) and the
+/// pixels it covers wholly (all of them without anti-aliasing).
+#[inline(always)]
+pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fill: Fill, s: &mut SphereScratch, slot: usize) {
+    if s.starts.len() <= slot {
+        s.starts.resize(slot + 1, (0, 0));
+    }
+    let Some((x0, x1, y0, y1)) = img.pixel_box(buf.width, buf.height) else {
+        s.starts[slot] = (s.rows.len(), s.rows.len());
+        return;
+    };
+    let aa = fill == Fill::Antialiased;
+    let at = s.rows.len();
+    s.rows.extend((y0..y1).map(|py| row_span(img, py, x0, x1, aa)));
+    s.starts[slot] = (at, y0);
+    let rows = &s.rows[at..];
+    let constant = img.depth(0.0, 0.0, true) as f32;
+    let (stride, simd, ortho) = (buf.stride, s.simd, img.is_orthographic());
+    walk(buf, img, fill, rows, y0, true, |buf, tx, ty| {
+        let (t0, t1) = (tx * TILE, tx * TILE + TILE);
+        let mut wrote = false;
+        for py in (ty * TILE).max(y0)..(ty * TILE + TILE).min(y0 + rows.len()) {
+            let sp = rows[py - y0];
+            let row = py * stride;
+            let (a, b) = (sp.fa.max(t0), sp.fb.min(t1));
             if a >= b {
                 continue;
             }
-            buf.touch(py, a, b);
-            let cells = &mut buf.opaque[row + a..row + b];
-            if fill == Fill::Constant {
-                cells.iter_mut().for_each(|c| *c = (*c).min(constant));
-            } else if img.is_orthographic() {
-                exact_ortho_span(cells, img, a, py, rank);
+            wrote = true;
+            if ortho || fill == Fill::Constant {
+                let at = row + t0;
+                let depth: &mut [f32; TILE] = (&mut buf.depth[at..at + TILE]).try_into().expect("tile row");
+                let ranks: &mut [u32; TILE] = (&mut buf.rank[at..at + TILE]).try_into().expect("tile row");
+                depth_test(simd, depth, ranks, row_depth(img, fill, constant, t0, py), rank, lane_bits(a - t0, b - t0), u32::MAX);
             } else {
                 let v = py as f64 + 0.5;
-                for (i, c) in cells.iter_mut().enumerate() {
-                    let k = key(img.depth((a + i) as f64 + 0.5, v, false) as f32, rank);
-                    *c = (*c).min(k);
-                }
-            }
-            continue;
-        }
-        let (top, bottom) = (py as f64, py as f64 + 1.0);
-        let Some((lo, hi)) = img.strip_extent(top, bottom) else { continue };
-        let ca = (lo.floor().max(x0 as f64)) as usize;
-        let cb = ((hi.floor() + 1.0).min(x1 as f64)) as usize;
-        if ca >= cb {
-            continue;
-        }
-        // Fully covered squares: inside both boundary chords.
-        let (fa, fb) = match (img.chord(top), img.chord(bottom)) {
-            (Some((l0, r0)), Some((l1, r1))) => {
-                let a = l0.max(l1).ceil().max(ca as f64);
-                let b = (r0.min(r1).floor()).min(cb as f64);
-                if a < b {
-                    (a as usize, b as usize)
-                } else {
-                    (ca, ca)
-                }
-            }
-            _ => (ca, ca),
-        };
-        buf.touch(py, ca, cb);
-        let v = py as f64 + 0.5;
-        if fa < fb {
-            if img.is_orthographic() {
-                exact_ortho_span(&mut buf.opaque[row + fa..row + fb], img, fa, py, rank);
-            } else {
-                for px in fa..fb {
-                    let k = key(img.depth(px as f64 + 0.5, v, false) as f32, rank);
-                    buf.opaque[row + px] = buf.opaque[row + px].min(k);
+                for px in a..b {
+                    buf.opaque(row + px, img.depth(px as f64 + 0.5, v, false) as f32, rank);
                 }
             }
         }
-        for px in (ca..fa).chain(fb.max(ca)..cb) {
-            // Depth first: an edge behind an opaque fragment costs no coverage.
-            let k = key(img.depth(px as f64 + 0.5, v, false) as f32, rank);
-            if k >= buf.opaque[row + px] {
+        wrote
+    });
+}
+
+/// Pass 2 of an anti-aliased sphere, once every sphere's covered pixels are in: its edge
+/// pixels, so that most hidden edges fail the depth test before any coverage is computed.
+#[inline(always)]
+pub(crate) fn draw_edges(buf: &mut Fragments, img: &SphereImage, rank: u32, s: &mut SphereScratch, slot: usize) {
+    let Some(bx) = img.pixel_box(buf.width, buf.height) else {
+        return;
+    };
+    let (at, y0) = s.starts[slot];
+    let rows = &s.rows[at..at + (bx.3 - bx.2)];
+    let (cov, simd, ortho) = (&mut s.cov, s.simd, img.is_orthographic());
+    if img.is_orthographic() {
+        cov.prepare(img.center.x, img.center.y, 1.0 / img.l[0], bx);
+    }
+    walk(buf, img, Fill::Antialiased, rows, y0, false, |buf, tx, ty| {
+        let (t0, t1) = (tx * TILE, tx * TILE + TILE);
+        let mut wrote = false;
+        for py in (ty * TILE).max(y0)..(ty * TILE + TILE).min(y0 + rows.len()) {
+            let sp = rows[py - y0];
+            let left = sp.ca.max(t0)..sp.fa.min(t1);
+            let right = sp.fb.max(sp.ca).max(t0)..sp.cb.min(t1);
+            if !ortho {
+                for px in left.chain(right) {
+                    let z = img.depth(px as f64 + 0.5, py as f64 + 0.5, false) as f32;
+                    wrote |= edge(buf, img, rank, cov, px, py, z);
+                }
                 continue;
             }
-            let c = if img.is_orthographic() { cov.pixel(px, py) } else { ellipse_pixel_area(img, px, py) };
-            if c > 0.0 {
-                if c >= 1.0 {
-                    buf.opaque[row + px] = buf.opaque[row + px].min(k);
-                } else {
-                    buf.partial(row + px, k, c as f32);
+            // Orthographic: the depth test of the row's edge pixels in one go, then the
+            // coverage of those in front.
+            let lanes = lane_bits(left.start - t0, left.end.max(left.start) - t0) | lane_bits(right.start - t0, right.end.max(right.start) - t0);
+            if lanes == 0 {
+                continue;
+            }
+            let at = py * buf.stride + t0;
+            let depth: &mut [f32; TILE] = (&mut buf.depth[at..at + TILE]).try_into().expect("tile row");
+            let ranks: &mut [u32; TILE] = (&mut buf.rank[at..at + TILE]).try_into().expect("tile row");
+            let (mut won, zs) = depth_test(simd, depth, ranks, row_depth(img, Fill::Antialiased, 0.0, t0, py), rank, lanes, 0);
+            while won != 0 {
+                let l = won.trailing_zeros() as usize;
+                won &= won - 1;
+                wrote |= edge(buf, img, rank, cov, t0 + l, py, zs[l]);
+            }
+        }
+        wrote
+    });
+}
+
+/// Walks the tiles a sphere's rows reach, skipping those it is wholly behind; `tile` draws
+/// one and says whether it changed an opaque fragment (the tile's bound is then renewed).
+#[inline(always)]
+fn walk(buf: &mut Fragments, img: &SphereImage, fill: Fill, rows: &[RowSpan], y0: usize, touch: bool, mut tile: impl FnMut(&mut Fragments, usize, usize) -> bool) {
+    let y1 = y0 + rows.len();
+    if y1 == y0 {
+        return;
+    }
+    for ty in y0 / TILE..=(y1 - 1) / TILE {
+        let (ra, rb) = ((ty * TILE).max(y0), (ty * TILE + TILE).min(y1));
+        let (mut lo, mut hi) = (usize::MAX, 0);
+        for py in ra..rb {
+            let sp = rows[py - y0];
+            if sp.ca < sp.cb {
+                if touch {
+                    buf.touch(py, sp.ca, sp.cb);
                 }
+                (lo, hi) = (lo.min(sp.ca), hi.max(sp.cb));
+            }
+        }
+        if lo >= hi {
+            continue;
+        }
+        for tx in lo / TILE..=(hi - 1) / TILE {
+            match tile_nearest(img, fill, tx, ty) {
+                Some(z) if z <= buf.tile_max[ty * buf.tiles_x + tx] as f64 => {}
+                _ => continue,
+            }
+            if tile(buf, tx, ty) {
+                buf.update_tile(tx, ty);
             }
         }
     }
 }
 
-/// Exact orthographic depth over a span of pixel centres, in f32 so that it vectorises:
-/// z = c_z − √(R² − Δu² − Δv²) / scale.
+/// An anti-aliased edge pixel at depth `z`: depth first (an edge behind an opaque fragment
+/// costs no coverage), then its exact covered area. True when it became the opaque fragment.
 #[inline(always)]
-fn exact_ortho_span(cells: &mut [u64], img: &SphereImage, a: usize, py: usize, rank: u32) {
-    let rp = 1.0 / img.l[0];
-    let scale = rp / img.r;
-    let dv = (py as f64 + 0.5 - img.center.y) as f32;
-    let base = (rp * rp) as f32 - dv * dv;
-    let u0 = (a as f64 + 0.5 - img.center.x) as f32;
-    let (cz, inv) = (img.c.z as f32, (1.0 / scale) as f32);
-    for (i, c) in cells.iter_mut().enumerate() {
-        let du = u0 + (i as i32) as f32;
-        let h = (base - du * du).max(0.0).sqrt();
-        *c = (*c).min(key(cz - h * inv, rank));
+fn edge(buf: &mut Fragments, img: &SphereImage, rank: u32, cov: &mut CircleCoverage, px: usize, py: usize, z: f32) -> bool {
+    let i = py * buf.stride + px;
+    if !wins(z, rank, buf.depth[i], buf.rank[i]) {
+        return false;
     }
+    let c = if img.is_orthographic() { cov.pixel(px, py) } else { ellipse_pixel_area(img, px, py) };
+    if c >= 1.0 {
+        buf.opaque(i, z, rank);
+        return true;
+    }
+    if c > 0.0 {
+        buf.partial(i, key(z, rank), c as f32);
+    }
+    false
 }
 
 /// Exact area of pixel (px, py) inside an image ellipse: the square mapped by Lᵀ to the frame

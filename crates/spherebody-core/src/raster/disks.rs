@@ -1,0 +1,217 @@
+//! Orthographic spheres, whose images are circles: the fast path of the solid modes.
+//!
+//! Pass 1, per sphere (nearest first): the half-width of the circle at every row boundary
+//! (one square root each) gives each row's touched range and its wholly covered pixels; the
+//! rows are then walked band by band (8 rows), skipping the tiles the sphere is wholly
+//! behind. Each tile row is one eight-lane depth test: covered pixels in front take the
+//! sphere, edge pixels in front become candidates. Pass 2, once every item's covered pixels
+//! are in: each candidate still in front gets its exact coverage, so that hidden edges cost
+//! no coverage at all.
+
+use super::buffer::{key, wins, Fragments, TILE};
+use super::coverage::CircleCoverage;
+use super::ellipse::SphereImage;
+use super::lanes::{depth_test, lane_bits, RowDepth, Simd};
+use super::spheres::{centre_span, tile_nearest, Fill, RowSpan};
+
+/// Scratch of the orthographic path, reused across spheres and frames.
+#[derive(Default)]
+pub(crate) struct DiskScratch {
+    /// Half-widths at the row boundaries of the current sphere (negative: none).
+    bounds: Vec<f64>,
+    rows: Vec<RowSpan>,
+    /// Per tile column of the current band: whether the sphere can show there, and whether
+    /// it changed an opaque fragment.
+    live: Vec<bool>,
+    wrote: Vec<bool>,
+    /// Edge pixels in front at pass 1: (x, y, depth), and each sphere's range of them.
+    candidates: Vec<(u32, u32, f32)>,
+    ranges: Vec<(u32, u32)>,
+    cov: CircleCoverage,
+}
+
+impl DiskScratch {
+    pub fn clear(&mut self) {
+        self.candidates.clear();
+        self.ranges.clear();
+    }
+}
+
+/// Half-width of a circle of squared radius `rp2` at height `dv` from its centre (−1: none).
+#[inline(always)]
+fn half_width(rp2: f64, dv: f64) -> f64 {
+    let h2 = rp2 - dv * dv;
+    if h2 >= 0.0 {
+        h2.sqrt()
+    } else {
+        -1.0
+    }
+}
+
+/// The pixels [a, b) of the tile row starting at t0, as lane bits.
+#[inline(always)]
+fn clipped_bits(a: usize, b: usize, t0: usize) -> u32 {
+    lane_bits(a.clamp(t0, t0 + TILE) - t0, b.clamp(t0, t0 + TILE) - t0)
+}
+
+/// The rows of a circle of centre (cx, cy), pixel radius rp, over the box.
+#[inline(always)]
+fn circle_rows(s: &mut DiskScratch, img: &SphereImage, (x0, x1, y0, y1): (usize, usize, usize, usize), aa: bool) {
+    let (cx, cy, rp) = (img.center.x, img.center.y, 1.0 / img.l[0]);
+    let rp2 = rp * rp;
+    // Plain loops, no closures: a closure would not inherit the caller's target features.
+    s.rows.clear();
+    if !aa {
+        for py in y0..y1 {
+            let h = half_width(rp2, py as f64 + 0.5 - cy);
+            if h < 0.0 {
+                s.rows.push(RowSpan::default());
+                continue;
+            }
+            let (a, b) = centre_span(cx - h, cx + h, x0, x1);
+            s.rows.push(RowSpan { ca: a, cb: b, fa: a, fb: b });
+        }
+        return;
+    }
+    s.bounds.clear();
+    for y in y0..=y1 {
+        s.bounds.push(half_width(rp2, y as f64 - cy));
+    }
+    for (k, py) in (y0..y1).enumerate() {
+        let (top, bottom) = (s.bounds[k], s.bounds[k + 1]);
+        let centre_row = (py as f64..=py as f64 + 1.0).contains(&cy);
+        let ext = if centre_row { rp } else { top.max(bottom) };
+        if ext < 0.0 {
+            s.rows.push(RowSpan::default());
+            continue;
+        }
+        let ca = ((cx - ext).floor().max(x0 as f64)) as usize;
+        let cb = (((cx + ext).floor() + 1.0).min(x1 as f64)) as usize;
+        if ca >= cb {
+            s.rows.push(RowSpan::default());
+            continue;
+        }
+        let inner = top.min(bottom);
+        let (fa, fb) = if inner >= 0.0 {
+            let a = (cx - inner).ceil().max(ca as f64);
+            let b = (cx + inner).floor().min(cb as f64);
+            if a < b {
+                (a as usize, b as usize)
+            } else {
+                (ca, ca)
+            }
+        } else {
+            (ca, ca)
+        };
+        s.rows.push(RowSpan { ca, cb, fa, fb });
+    }
+}
+
+/// Pass 1 of an orthographic sphere; `slot` is its place in the drawing order.
+#[inline(always)]
+pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fill: Fill, simd: Simd, s: &mut DiskScratch, slot: usize) {
+    let start = s.candidates.len() as u32;
+    if s.ranges.len() <= slot {
+        s.ranges.resize(slot + 1, (start, start));
+    }
+    s.ranges[slot] = (start, start);
+    let Some(bx @ (_, _, y0, y1)) = img.pixel_box(buf.width, buf.height) else {
+        return;
+    };
+    let aa = fill == Fill::Antialiased;
+    circle_rows(s, img, bx, aa);
+    let (cx, cy, rp) = (img.center.x, img.center.y, 1.0 / img.l[0]);
+    let (rp2, cz, inv) = (rp * rp, img.c.z as f32, (img.r * img.l[0]) as f32);
+    let constant = img.depth(0.0, 0.0, true) as f32;
+    let stride = buf.stride;
+    for ty in y0 / TILE..=(y1 - 1) / TILE {
+        let (ra, rb) = ((ty * TILE).max(y0), (ty * TILE + TILE).min(y1));
+        let (mut lo, mut hi) = (usize::MAX, 0);
+        for py in ra..rb {
+            let sp = s.rows[py - y0];
+            if sp.ca < sp.cb {
+                buf.touch(py, sp.ca, sp.cb);
+                (lo, hi) = (lo.min(sp.ca), hi.max(sp.cb));
+            }
+        }
+        if lo >= hi {
+            continue;
+        }
+        let (t_lo, t_hi) = (lo / TILE, (hi - 1) / TILE + 1);
+        s.live.clear();
+        for tx in t_lo..t_hi {
+            let bound = buf.tile_max[ty * buf.tiles_x + tx] as f64;
+            s.live.push(matches!(tile_nearest(img, fill, tx, ty), Some(z) if z <= bound));
+        }
+        s.wrote.clear();
+        s.wrote.resize(t_hi - t_lo, false);
+        for py in ra..rb {
+            let sp = s.rows[py - y0];
+            if sp.ca >= sp.cb {
+                continue;
+            }
+            let dv = (py as f64 + 0.5 - cy) as f32;
+            let base = rp2 as f32 - dv * dv;
+            for tx in sp.ca / TILE..(sp.cb - 1) / TILE + 1 {
+                if !s.live[tx - t_lo] {
+                    continue;
+                }
+                let t0 = tx * TILE;
+                let covered = clipped_bits(sp.fa, sp.fb, t0);
+                let edges = if aa { clipped_bits(sp.ca, sp.fa, t0) | clipped_bits(sp.fb.max(sp.ca), sp.cb, t0) } else { 0 };
+                let z = if fill == Fill::Constant { RowDepth::Constant(constant) } else { RowDepth::Ortho { u0: (t0 as f64 + 0.5 - cx) as f32, base, cz, inv } };
+                let at = py * stride + t0;
+                let depth: &mut [f32; TILE] = (&mut buf.depth[at..at + TILE]).try_into().expect("tile row");
+                let ranks: &mut [u32; TILE] = (&mut buf.rank[at..at + TILE]).try_into().expect("tile row");
+                let (won, zs) = depth_test(simd, depth, ranks, z, rank, covered | edges, covered);
+                if won & covered != 0 {
+                    s.wrote[tx - t_lo] = true;
+                }
+                let mut front = won & edges;
+                while front != 0 {
+                    let l = front.trailing_zeros() as usize;
+                    front &= front - 1;
+                    s.candidates.push(((t0 + l) as u32, py as u32, zs[l]));
+                }
+            }
+        }
+        for tx in t_lo..t_hi {
+            if s.wrote[tx - t_lo] {
+                buf.update_tile(tx, ty);
+            }
+        }
+    }
+    s.ranges[slot] = (start, s.candidates.len() as u32);
+}
+
+/// Pass 2 of an orthographic anti-aliased sphere: the coverage of its edge candidates still
+/// in front.
+#[inline(always)]
+pub(crate) fn draw_edges(buf: &mut Fragments, img: &SphereImage, rank: u32, s: &mut DiskScratch, slot: usize) {
+    let (a, b) = s.ranges[slot];
+    if a == b {
+        return;
+    }
+    let Some(bx) = img.pixel_box(buf.width, buf.height) else {
+        return;
+    };
+    let mut prepared = false;
+    for k in a as usize..b as usize {
+        let (px, py, z) = s.candidates[k];
+        let (px, py) = (px as usize, py as usize);
+        let i = py * buf.stride + px;
+        if !wins(z, rank, buf.depth[i], buf.rank[i]) {
+            continue;
+        }
+        if !prepared {
+            s.cov.prepare(img.center.x, img.center.y, 1.0 / img.l[0], bx);
+            prepared = true;
+        }
+        let c = s.cov.pixel(px, py);
+        if c >= 1.0 {
+            buf.opaque(i, z, rank);
+        } else if c > 0.0 {
+            buf.partial(i, key(z, rank), c as f32);
+        }
+    }
+}

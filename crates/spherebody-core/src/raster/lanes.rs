@@ -1,0 +1,178 @@
+//! The two per-pixel inner loops, eight pixels at a time: a tile row's depth test (keep the
+//! nearer of each pixel's opaque fragment and a sphere's depth there), and the colour of
+//! plain pixels (one opaque fragment, no partial one). Each has a portable form and an AVX2
+//! form doing the same IEEE operations in the same order (no fused multiply–add), so both
+//! draw the same bytes; `Simd::detect` picks the AVX2 form where the CPU has it.
+
+use super::buffer::TILE;
+
+/// Which form of the loops runs.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Simd {
+    avx2: bool,
+}
+
+impl Simd {
+    pub fn detect() -> Simd {
+        #[cfg(target_arch = "x86_64")]
+        return Simd { avx2: std::is_x86_feature_detected!("avx2") };
+        #[cfg(not(target_arch = "x86_64"))]
+        Simd { avx2: false }
+    }
+
+    /// The portable form only (tests compare the two).
+    pub fn portable() -> Simd {
+        Simd { avx2: false }
+    }
+}
+
+/// A sphere's depth over one tile row: constant, or the orthographic
+/// z = c_z − √(base − (u₀ + lane)²) · inv (u₀ the first lane's offset from the centre in
+/// pixels, base = R² − Δv² in pixels², inv the metres per pixel).
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum RowDepth {
+    Constant(f32),
+    Ortho { u0: f32, base: f32, cz: f32, inv: f32 },
+}
+
+/// The lanes [a, b) as bits.
+#[inline(always)]
+pub(crate) fn lane_bits(a: usize, b: usize) -> u32 {
+    if a >= b {
+        0
+    } else {
+        ((1u32 << (b - a)) - 1) << a
+    }
+}
+
+/// The sphere's depth in each lane of the tile row.
+#[inline(always)]
+fn row_z(z: RowDepth, l: usize) -> f32 {
+    match z {
+        RowDepth::Constant(z) => z,
+        RowDepth::Ortho { u0, base, cz, inv } => {
+            let du = u0 + l as f32;
+            cz - (base - du * du).max(0.0).sqrt() * inv
+        }
+    }
+}
+
+/// The lanes (bits of `lanes`) of one tile row where the sphere is in front of the opaque
+/// fragment (nearer depth, then the lower rank); those of them also in `write` take it.
+/// Returns those lanes and the sphere's depth in every lane.
+#[inline(always)]
+pub(crate) fn depth_test(simd: Simd, depth: &mut [f32; TILE], ranks: &mut [u32; TILE], z: RowDepth, rank: u32, lanes: u32, write: u32) -> (u32, [f32; TILE]) {
+    #[cfg(target_arch = "x86_64")]
+    if simd.avx2 {
+        // SAFETY: the CPU has AVX2 (`Simd::detect`); the arrays are TILE = 8 lanes.
+        return unsafe { avx2::depth_test(depth, ranks, z, rank, lanes, write) };
+    }
+    let _ = simd;
+    let (mut won, mut zs) = (0, [0.0; TILE]);
+    for l in 0..TILE {
+        let z = row_z(z, l);
+        zs[l] = z;
+        if lanes & (1 << l) != 0 && (z < depth[l] || (z == depth[l] && rank < ranks[l])) {
+            won |= 1 << l;
+            if write & (1 << l) != 0 {
+                depth[l] = z;
+                ranks[l] = rank;
+            }
+        }
+    }
+    (won, zs)
+}
+
+/// What colours plain pixels: per rank the colour's channels, and the depth cue
+/// g(z) = near + (far − near) · clamp((z − z_near) / span, 0, 1).
+pub(crate) struct Palette {
+    pub red: Vec<f32>,
+    pub green: Vec<f32>,
+    pub blue: Vec<f32>,
+    pub z_near: f32,
+    pub span: f32,
+    pub near: f32,
+    pub far: f32,
+}
+
+impl Palette {
+    #[inline(always)]
+    pub fn cue(&self, z: f32) -> f32 {
+        self.near + (self.far - self.near) * ((z - self.z_near) / self.span).clamp(0.0, 1.0)
+    }
+}
+
+/// RGBA8 of eight plain pixels: each channel (colour · cue · 255 + ½) truncated, saturating.
+#[inline(always)]
+pub(crate) fn plain_pixels(simd: Simd, p: &Palette, depth: &[f32; TILE], ranks: &[u32; TILE], out: &mut [u8]) {
+    #[cfg(target_arch = "x86_64")]
+    if simd.avx2 && ranks.iter().all(|&k| (k as usize) < p.red.len()) {
+        // SAFETY: AVX2 is present; every rank indexes the palette (checked just above); `out`
+        // holds 32 bytes (the slice index below panics otherwise).
+        unsafe { avx2::plain_pixels(p, depth, ranks, &mut out[..4 * TILE]) };
+        return;
+    }
+    let _ = simd;
+    for l in 0..TILE {
+        let g = p.cue(depth[l]);
+        let k = ranks[l] as usize;
+        let px = [(p.red[k] * g * 255.0 + 0.5) as u8, (p.green[k] * g * 255.0 + 0.5) as u8, (p.blue[k] * g * 255.0 + 0.5) as u8, 255];
+        out[4 * l..4 * l + 4].copy_from_slice(&px);
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use super::{Palette, RowDepth};
+    use std::arch::x86_64::*;
+
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn depth_test(depth: &mut [f32; 8], ranks: &mut [u32; 8], z: RowDepth, rank: u32, lanes: u32, write: u32) -> (u32, [f32; 8]) {
+        let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+        let z = match z {
+            RowDepth::Constant(z) => _mm256_set1_ps(z),
+            RowDepth::Ortho { u0, base, cz, inv } => {
+                let du = _mm256_add_ps(_mm256_set1_ps(u0), _mm256_cvtepi32_ps(lane));
+                let h2 = _mm256_max_ps(_mm256_sub_ps(_mm256_set1_ps(base), _mm256_mul_ps(du, du)), _mm256_setzero_ps());
+                _mm256_sub_ps(_mm256_set1_ps(cz), _mm256_mul_ps(_mm256_sqrt_ps(h2), _mm256_set1_ps(inv)))
+            }
+        };
+        let d = _mm256_loadu_ps(depth.as_ptr());
+        let r = _mm256_loadu_si256(ranks.as_ptr() as *const __m256i);
+        // Unsigned rank < r: both with the sign bit flipped, then a signed comparison.
+        let flip = _mm256_set1_epi32(i32::MIN);
+        let lower = _mm256_cmpgt_epi32(_mm256_xor_si256(r, flip), _mm256_set1_epi32((rank ^ 0x8000_0000) as i32));
+        let nearer = _mm256_castps_si256(_mm256_cmp_ps::<_CMP_LT_OQ>(z, d));
+        let tie = _mm256_and_si256(_mm256_castps_si256(_mm256_cmp_ps::<_CMP_EQ_OQ>(z, d)), lower);
+        let bit = _mm256_sllv_epi32(_mm256_set1_epi32(1), lane);
+        let of = |bits: u32| _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(bits as i32), bit), bit);
+        let win = _mm256_and_si256(of(lanes), _mm256_or_si256(nearer, tie));
+        if write != 0 {
+            let take = _mm256_and_si256(win, of(write));
+            _mm256_storeu_ps(depth.as_mut_ptr(), _mm256_blendv_ps(d, z, _mm256_castsi256_ps(take)));
+            _mm256_storeu_si256(ranks.as_mut_ptr() as *mut __m256i, _mm256_blendv_epi8(r, _mm256_set1_epi32(rank as i32), take));
+        }
+        let mut zs = [0.0f32; 8];
+        _mm256_storeu_ps(zs.as_mut_ptr(), z);
+        (_mm256_movemask_ps(_mm256_castsi256_ps(win)) as u32, zs)
+    }
+
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn plain_pixels(p: &Palette, depth: &[f32; 8], ranks: &[u32; 8], out: &mut [u8]) {
+        let z = _mm256_loadu_ps(depth.as_ptr());
+        let t = _mm256_div_ps(_mm256_sub_ps(z, _mm256_set1_ps(p.z_near)), _mm256_set1_ps(p.span));
+        let t = _mm256_min_ps(_mm256_max_ps(t, _mm256_setzero_ps()), _mm256_set1_ps(1.0));
+        let g = _mm256_add_ps(_mm256_set1_ps(p.near), _mm256_mul_ps(_mm256_set1_ps(p.far - p.near), t));
+        let k = _mm256_loadu_si256(ranks.as_ptr() as *const __m256i);
+        let channel = |table: &[f32]| {
+            let c = _mm256_i32gather_ps::<4>(table.as_ptr(), k);
+            let v = _mm256_add_ps(_mm256_mul_ps(_mm256_mul_ps(c, g), _mm256_set1_ps(255.0)), _mm256_set1_ps(0.5));
+            // `as u8` saturates (NaN to 0): clamp to [0, 255] first, then truncate.
+            let v = _mm256_min_ps(_mm256_max_ps(v, _mm256_setzero_ps()), _mm256_set1_ps(255.0));
+            _mm256_cvttps_epi32(v)
+        };
+        let (r, gr, b) = (channel(&p.red), channel(&p.green), channel(&p.blue));
+        let px = _mm256_or_si256(_mm256_or_si256(r, _mm256_slli_epi32::<8>(gr)), _mm256_or_si256(_mm256_slli_epi32::<16>(b), _mm256_set1_epi32(0xff00_0000u32 as i32)));
+        _mm256_storeu_si256(out.as_mut_ptr() as *mut __m256i, px);
+    }
+}

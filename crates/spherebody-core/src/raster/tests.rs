@@ -1,0 +1,98 @@
+//! The fast paths draw exactly what the plain ones do: the AVX2 loops the same bytes as the
+//! portable ones, and the tiles' depth bounds (which skip hidden work) change no byte.
+
+use super::camera::Camera;
+use super::{Mode, Renderer, Scene, Style};
+use crate::anthro::{default_body, BodyOptions};
+use crate::collide::stops::sample_pose;
+use crate::collide::Polygon;
+use crate::{Pose, State};
+use glam::DVec3;
+
+const SOLID: [Mode; 4] = [Mode::Disks, Mode::ExactDisks, Mode::Antialiased, Mode::Shaded];
+
+/// Two posed default bodies side by side (so that spheres of different parts interpenetrate
+/// and pass in front of each other), as world spheres.
+fn two_bodies() -> Vec<[f64; 4]> {
+    let m = default_body(BodyOptions::default()).expect("default body");
+    let mut spheres = Vec::new();
+    for (k, dy) in [(7u64, 0.0), (11, 0.35)] {
+        let mut p = Pose::rest(&m);
+        p.rotation = sample_pose(&m, k);
+        let mut st = State::new(&m, 0).expect("state");
+        st.update(&m, &p, None, true).expect("pose");
+        spheres.extend(st.spheres.iter().map(|s| [s[0], s[1] + dy, s[2], s[3]]));
+    }
+    spheres
+}
+
+fn floor_and_panel() -> Vec<Polygon> {
+    let v = |x: f64, y: f64, z: f64| DVec3::new(x, y, z);
+    vec![
+        Polygon::new("floor", vec![v(-1.5, -1.5, 0.0), v(1.5, -1.5, 0.0), v(1.5, 1.5, 0.0), v(-1.5, 1.5, 0.0)], None).expect("floor"),
+        Polygon::new("panel", vec![v(0.3, -0.6, 0.4), v(0.3, 0.2, 0.4), v(0.3, 0.2, 1.1), v(0.3, -0.6, 1.1)], Some([0.2, 0.4, 0.8])).expect("panel"),
+    ]
+}
+
+/// Sizes that are not whole tiles, both projections.
+fn cameras() -> Vec<Camera> {
+    let (eye, target) = (DVec3::new(3.5, -1.2, 1.3), DVec3::new(0.0, 0.1, 0.8));
+    let mut cams = Vec::new();
+    for (w, h) in [(203, 157), (96, 120)] {
+        cams.push(Camera::look_at(eye, target, DVec3::Z, w, h, None, Some(2.2)).expect("ortho"));
+        cams.push(Camera::look_at(eye, target, DVec3::Z, w, h, Some(40f64.to_radians()), None).expect("perspective"));
+    }
+    cams
+}
+
+fn draw(r: &mut Renderer, cam: &Camera, scene: &Scene, mode: Mode) -> Vec<u8> {
+    let mut out = vec![7u8; cam.width * cam.height * 4];
+    r.render_into(cam, scene, mode, &Style::default(), &mut out).expect("render");
+    out
+}
+
+fn differing(a: &[u8], b: &[u8]) -> usize {
+    a.iter().zip(b).filter(|(x, y)| x != y).count()
+}
+
+#[test]
+fn avx2_and_portable_loops_draw_the_same_bytes() {
+    let spheres = two_bodies();
+    let polygons = floor_and_panel();
+    for polys in [&[][..], &polygons[..]] {
+        let scene = Scene { spheres: &spheres, polygons: polys, ..Scene::default() };
+        for cam in cameras() {
+            for mode in SOLID {
+                let (fast, plain) = (draw(&mut Renderer::new(), &cam, &scene, mode), draw(&mut Renderer::portable(), &cam, &scene, mode));
+                assert_eq!(differing(&fast, &plain), 0, "{mode:?} {}x{}", cam.width, cam.height);
+            }
+        }
+    }
+}
+
+#[test]
+fn skipping_hidden_tiles_changes_no_byte() {
+    let spheres = two_bodies();
+    let polygons = floor_and_panel();
+    let scene = Scene { spheres: &spheres, polygons: &polygons, ..Scene::default() };
+    for cam in cameras() {
+        for mode in SOLID {
+            let (culled, full) = (draw(&mut Renderer::new(), &cam, &scene, mode), draw(&mut Renderer::without_culling(), &cam, &scene, mode));
+            assert_eq!(differing(&culled, &full), 0, "{mode:?} {}x{}", cam.width, cam.height);
+        }
+    }
+}
+
+#[test]
+fn a_reused_renderer_draws_each_frame_afresh() {
+    let spheres = two_bodies();
+    let scene = Scene { spheres: &spheres, ..Scene::default() };
+    let few = Scene { spheres: &spheres[..40], ..Scene::default() };
+    let cam = &cameras()[0];
+    let mut r = Renderer::new();
+    for mode in SOLID {
+        let want = draw(&mut Renderer::new(), cam, &few, mode);
+        draw(&mut r, cam, &scene, mode);
+        assert_eq!(differing(&draw(&mut r, cam, &few, mode), &want), 0, "{mode:?}");
+    }
+}
