@@ -1,6 +1,7 @@
 //! Native timing of drawing the posed default body (no Python):
 //! `cargo run --release --example render_timing -- [mode] [repeats] [filter]`. Prints the median per
-//! frame for 640×480 and 1920×1080, orthographic and perspective, body framed to the height.
+//! frame (and the tenth percentile, steadier on a busy machine) for 640×480 and 1920×1080,
+//! orthographic and perspective, body framed to the height.
 
 use glam::DVec3;
 use spherebody_core::anthro::{default_body, BodyOptions};
@@ -39,7 +40,7 @@ fn main() {
                 })
                 .collect();
             times.sort_by(f64::total_cmp);
-            println!("{label}: median {:.3} ms", times[times.len() / 2]);
+            println!("{label}: median {:.3} ms (fastest tenth {:.3} ms)", times[times.len() / 2], times[times.len() / 10]);
         }
     }
 }

@@ -4,7 +4,7 @@
 //! (anti-aliased edges), kept sorted by key. A key packs the depth (as order-preserving bits
 //! of an f32) above the item's geometric rank, so one integer comparison orders by depth and
 //! breaks ties the same way whatever order the items were drawn in; the opaque arrays follow
-//! the same rule (nearer depth, then lower rank). Rows are padded to whole 8 × 8 tiles, each
+//! the same rule (nearer depth, then lower rank). Pixels are kept in whole 8 × 8 tiles, each
 //! tile keeping an upper bound of its opaque depths (hierarchical z: a sphere wholly behind
 //! it skips the tile). Only rows' touched ranges are cleared between frames. A pixel with
 //! more partial fragments than slots (many small spheres: toes, fingers far away) keeps the
@@ -43,16 +43,25 @@ pub(crate) fn key_rank(key: u64) -> u32 {
     key as u32
 }
 
+/// Eight pixels of one tile row: their opaque fragments' depths and ranks, in one cache line.
+#[derive(Clone, Copy)]
+#[repr(C, align(64))]
+pub(crate) struct Chunk {
+    pub depth: [f32; TILE],
+    pub rank: [u32; TILE],
+}
+
+/// The buffer of one picture. Pixels are stored tile by tile (each 8 × 8 tile is one
+/// contiguous block of eight chunks), so that a sphere's pixels share few cache lines and
+/// pages; `at(x, y)` is a pixel's index.
 #[derive(Default)]
 pub(crate) struct Fragments {
     pub width: usize,
     pub height: usize,
-    /// Row stride and padded height: whole tiles.
-    pub stride: usize,
     pub tiles_x: usize,
-    /// The opaque fragment: depth (+∞ when none; −∞ in the padding) and rank.
-    pub depth: Vec<f32>,
-    pub rank: Vec<u32>,
+    /// The opaque fragments, eight pixels a chunk: depth +∞ when none (−∞ in the padding
+    /// past the picture's edges), rank NO_RANK.
+    pub chunks: Vec<Chunk>,
     /// Per pixel: 0 without partial fragments, else 1 + its entry in `partials` (a compact
     /// pool in drawing order, so that a sphere's edge pixels stay close in memory).
     pub slot: Vec<u32>,
@@ -70,39 +79,54 @@ pub(crate) struct Fragments {
 impl Fragments {
     pub fn reset(&mut self, width: usize, height: usize) {
         if self.width != width || self.height != height {
-            let (stride, rows) = (width.div_ceil(TILE) * TILE, height.div_ceil(TILE) * TILE);
-            let mut depth = vec![f32::NEG_INFINITY; stride * rows];
-            for row in depth.chunks_exact_mut(stride).take(height) {
-                row[..width].fill(f32::INFINITY);
-            }
+            let (tiles_x, tiles_y) = (width.div_ceil(TILE), height.div_ceil(TILE));
+            let blank = Chunk { depth: [f32::NEG_INFINITY; TILE], rank: [NO_RANK; TILE] };
             *self = Fragments {
                 no_cull: self.no_cull,
                 width,
                 height,
-                stride,
-                tiles_x: stride / TILE,
-                depth,
-                rank: vec![NO_RANK; stride * rows],
-                slot: vec![0; stride * rows],
+                tiles_x,
+                chunks: vec![blank; tiles_x * tiles_y * TILE],
+                slot: vec![0; tiles_x * tiles_y * TILE * TILE],
                 partials: Vec::new(),
                 overflow: Vec::new(),
-                rows: vec![(u32::MAX, 0); height],
-                tile_max: vec![f32::INFINITY; stride * rows / (TILE * TILE)],
+                rows: vec![(0, width as u32); height],
+                tile_max: vec![f32::INFINITY; tiles_x * tiles_y],
             };
-            return;
         }
         self.overflow.clear();
         self.partials.clear();
-        for (y, r) in self.rows.iter_mut().enumerate() {
-            if r.0 < r.1 {
-                let (a, b) = (y * self.stride + r.0 as usize, y * self.stride + r.1 as usize);
-                self.depth[a..b].fill(f32::INFINITY);
-                self.rank[a..b].fill(NO_RANK);
-                self.slot[a..b].fill(0);
+        for y in 0..height {
+            let (lo, hi) = self.rows[y];
+            if lo < hi {
+                for x0 in (lo as usize / TILE * TILE..hi as usize).step_by(TILE) {
+                    let c = self.at(x0, y) / TILE;
+                    for l in 0..TILE {
+                        self.chunks[c].depth[l] = if x0 + l < width { f32::INFINITY } else { f32::NEG_INFINITY };
+                    }
+                    self.chunks[c].rank = [NO_RANK; TILE];
+                    self.slot[c * TILE..c * TILE + TILE].fill(0);
+                }
             }
-            *r = (u32::MAX, 0);
+            self.rows[y] = (u32::MAX, 0);
         }
         self.tile_max.fill(f32::INFINITY);
+    }
+
+    /// Index of pixel (x, y): tile by tile, then row by row inside the tile.
+    #[inline(always)]
+    pub fn at(&self, x: usize, y: usize) -> usize {
+        (((y / TILE) * self.tiles_x + x / TILE) * TILE + y % TILE) * TILE + x % TILE
+    }
+
+    #[inline(always)]
+    pub fn depth(&self, i: usize) -> f32 {
+        self.chunks[i / TILE].depth[i % TILE]
+    }
+
+    #[inline(always)]
+    pub fn rank(&self, i: usize) -> u32 {
+        self.chunks[i / TILE].rank[i % TILE]
     }
 
     #[inline]
@@ -115,19 +139,21 @@ impl Fragments {
     /// The opaque fragment of pixel `i` as a key (EMPTY when none).
     #[inline]
     pub fn opaque_key(&self, i: usize) -> u64 {
-        if self.rank[i] == NO_RANK {
+        let c = &self.chunks[i / TILE];
+        if c.rank[i % TILE] == NO_RANK {
             EMPTY
         } else {
-            key(self.depth[i], self.rank[i])
+            key(c.depth[i % TILE], c.rank[i % TILE])
         }
     }
 
     /// Keeps the nearer of pixel `i`'s opaque fragment and (depth, rank).
     #[inline]
     pub fn opaque(&mut self, i: usize, depth: f32, rank: u32) {
-        if wins(depth, rank, self.depth[i], self.rank[i]) {
-            self.depth[i] = depth;
-            self.rank[i] = rank;
+        let (c, l) = (&mut self.chunks[i / TILE], i % TILE);
+        if wins(depth, rank, c.depth[l], c.rank[l]) {
+            c.depth[l] = depth;
+            c.rank[l] = rank;
         }
     }
 
@@ -137,15 +163,14 @@ impl Fragments {
         if self.no_cull {
             return;
         }
+        let t = ty * self.tiles_x + tx;
         let mut m = [f32::NEG_INFINITY; TILE];
-        for y in 0..TILE {
-            let at = (ty * TILE + y) * self.stride + tx * TILE;
-            let row: &[f32; TILE] = self.depth[at..at + TILE].try_into().expect("tile row");
+        for c in &self.chunks[t * TILE..t * TILE + TILE] {
             for l in 0..TILE {
-                m[l] = if row[l] > m[l] { row[l] } else { m[l] };
+                m[l] = if c.depth[l] > m[l] { c.depth[l] } else { m[l] };
             }
         }
-        self.tile_max[ty * self.tiles_x + tx] = m.iter().fold(f32::NEG_INFINITY, |a, &b| if b > a { b } else { a });
+        self.tile_max[t] = m.iter().fold(f32::NEG_INFINITY, |a, &b| if b > a { b } else { a });
     }
 
     /// A partially covering fragment at pixel index `i`. A count above PARTIALS marks a

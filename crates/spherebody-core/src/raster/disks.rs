@@ -20,12 +20,8 @@ pub(crate) struct DiskScratch {
     /// Half-widths at the row boundaries of the current sphere (negative: none).
     bounds: Vec<f64>,
     rows: Vec<RowSpan>,
-    /// Per tile column of the current band: whether the sphere can show there, and whether
-    /// it changed an opaque fragment.
-    live: Vec<bool>,
-    wrote: Vec<bool>,
     /// Edge pixels in front at pass 1: (x, y, depth), and each sphere's range of them.
-    candidates: Vec<(u32, u32, f32)>,
+    pub candidates: Vec<(u32, u32, f32)>,
     ranges: Vec<(u32, u32)>,
     cov: CircleCoverage,
 }
@@ -123,7 +119,6 @@ pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fi
     let (cx, cy, rp) = (img.center.x, img.center.y, 1.0 / img.l[0]);
     let (rp2, cz, inv) = (rp * rp, img.c.z as f32, (img.r * img.l[0]) as f32);
     let constant = img.depth(0.0, 0.0, true) as f32;
-    let stride = buf.stride;
     for ty in y0 / TILE..=(y1 - 1) / TILE {
         let (ra, rb) = ((ty * TILE).max(y0), (ty * TILE + TILE).min(y1));
         let (mut lo, mut hi) = (usize::MAX, 0);
@@ -137,36 +132,32 @@ pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fi
         if lo >= hi {
             continue;
         }
-        let (t_lo, t_hi) = (lo / TILE, (hi - 1) / TILE + 1);
-        s.live.clear();
-        for tx in t_lo..t_hi {
-            let bound = buf.tile_max[ty * buf.tiles_x + tx] as f64;
-            s.live.push(matches!(tile_nearest(img, fill, tx, ty), Some(z) if z <= bound));
-        }
-        s.wrote.clear();
-        s.wrote.resize(t_hi - t_lo, false);
+        // Per row of the band: the orthographic depth's R² − Δv².
+        let mut base = [0.0f32; TILE];
         for py in ra..rb {
-            let sp = s.rows[py - y0];
-            if sp.ca >= sp.cb {
-                continue;
-            }
             let dv = (py as f64 + 0.5 - cy) as f32;
-            let base = rp2 as f32 - dv * dv;
-            for tx in sp.ca / TILE..(sp.cb - 1) / TILE + 1 {
-                if !s.live[tx - t_lo] {
+            base[py - ra] = rp2 as f32 - dv * dv;
+        }
+        // Tile by tile (a tile's rows are one block of memory), skipping those it is behind.
+        for tx in lo / TILE..(hi - 1) / TILE + 1 {
+            match tile_nearest(img, fill, tx, ty) {
+                Some(z) if z <= buf.tile_max[ty * buf.tiles_x + tx] as f64 => {}
+                _ => continue,
+            }
+            let t0 = tx * TILE;
+            let (first, u0) = (buf.at(t0, ty * TILE) / TILE, (t0 as f64 + 0.5 - cx) as f32);
+            let mut wrote = false;
+            for py in ra..rb {
+                let sp = s.rows[py - y0];
+                if sp.cb <= t0 || sp.ca >= t0 + TILE {
                     continue;
                 }
-                let t0 = tx * TILE;
                 let covered = clipped_bits(sp.fa, sp.fb, t0);
                 let edges = if aa { clipped_bits(sp.ca, sp.fa, t0) | clipped_bits(sp.fb.max(sp.ca), sp.cb, t0) } else { 0 };
-                let z = if fill == Fill::Constant { RowDepth::Constant(constant) } else { RowDepth::Ortho { u0: (t0 as f64 + 0.5 - cx) as f32, base, cz, inv } };
-                let at = py * stride + t0;
-                let depth: &mut [f32; TILE] = (&mut buf.depth[at..at + TILE]).try_into().expect("tile row");
-                let ranks: &mut [u32; TILE] = (&mut buf.rank[at..at + TILE]).try_into().expect("tile row");
-                let (won, zs) = depth_test(simd, depth, ranks, z, rank, covered | edges, covered);
-                if won & covered != 0 {
-                    s.wrote[tx - t_lo] = true;
-                }
+                let z = if fill == Fill::Constant { RowDepth::Constant(constant) } else { RowDepth::Ortho { u0, base: base[py - ra], cz, inv } };
+                let chunk = &mut buf.chunks[first + py % TILE];
+                let (won, zs) = depth_test(simd, &mut chunk.depth, &mut chunk.rank, z, rank, covered | edges, covered);
+                wrote |= won & covered != 0;
                 let mut front = won & edges;
                 while front != 0 {
                     let l = front.trailing_zeros() as usize;
@@ -174,9 +165,7 @@ pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fi
                     s.candidates.push(((t0 + l) as u32, py as u32, zs[l]));
                 }
             }
-        }
-        for tx in t_lo..t_hi {
-            if s.wrote[tx - t_lo] {
+            if wrote {
                 buf.update_tile(tx, ty);
             }
         }
@@ -199,8 +188,8 @@ pub(crate) fn draw_edges(buf: &mut Fragments, img: &SphereImage, rank: u32, s: &
     for k in a as usize..b as usize {
         let (px, py, z) = s.candidates[k];
         let (px, py) = (px as usize, py as usize);
-        let i = py * buf.stride + px;
-        if !wins(z, rank, buf.depth[i], buf.rank[i]) {
+        let i = buf.at(px, py);
+        if !wins(z, rank, buf.depth(i), buf.rank(i)) {
             continue;
         }
         if !prepared {

@@ -126,6 +126,7 @@ mod avx2 {
     use super::{Palette, RowDepth};
     use std::arch::x86_64::*;
 
+    #[inline]
     #[target_feature(enable = "avx2")]
     pub(super) unsafe fn depth_test(depth: &mut [f32; 8], ranks: &mut [u32; 8], z: RowDepth, rank: u32, lanes: u32, write: u32) -> (u32, [f32; 8]) {
         let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
@@ -157,6 +158,7 @@ mod avx2 {
         (_mm256_movemask_ps(_mm256_castsi256_ps(win)) as u32, zs)
     }
 
+    #[inline]
     #[target_feature(enable = "avx2")]
     pub(super) unsafe fn plain_pixels(p: &Palette, depth: &[f32; 8], ranks: &[u32; 8], out: &mut [u8]) {
         let z = _mm256_loadu_ps(depth.as_ptr());

@@ -195,12 +195,14 @@ pub(crate) fn draw(buf: &mut Fragments, cam: &Camera, poly: &ProjectedPolygon, r
             }
             s.edges = merged;
         }
-        let row = py * buf.stride;
         let mut touched = (usize::MAX, 0);
         let fill = |buf: &mut Fragments, a: usize, b: usize| {
             for px in a..b {
                 let z = flat.unwrap_or_else(|| poly.depth(cam, px as f64 + 0.5, v) as f32);
-                buf.opaque(row + px, z, rank);
+                {
+                    let i = buf.at(px, py);
+                    buf.opaque(i, z, rank);
+                }
             }
         };
         for pair in s.xs.chunks_exact(2) {
@@ -229,9 +231,15 @@ pub(crate) fn draw(buf: &mut Fragments, cam: &Camera, poly: &ProjectedPolygon, r
                 }
                 let z = flat.unwrap_or_else(|| poly.depth(cam, px as f64 + 0.5, v) as f32);
                 if c >= 1.0 {
-                    buf.opaque(row + px, z, rank);
+                    {
+                        let i = buf.at(px, py);
+                        buf.opaque(i, z, rank);
+                    }
                 } else {
-                    buf.partial(row + px, key(z, rank), c as f32);
+                    {
+                        let i = buf.at(px, py);
+                        buf.partial(i, key(z, rank), c as f32);
+                    }
                 }
             }
         }

@@ -39,7 +39,6 @@ pub(super) fn resolve(r: &Renderer, cam: &Camera, mode: Mode, style: &Style, out
     let f = &r.frags;
     let mut overflow = f.overflow.clone();
     overflow.sort_unstable_by(|a, b| (a.0, a.1).cmp(&(b.0, b.1)));
-    let mut next = 0;
     let mut many: Vec<(u64, f32)> = Vec::new();
     // Unshaded pixels with an opaque fragment and no partial one, eight at a time.
     let plain = mode != Mode::Shaded;
@@ -59,13 +58,8 @@ pub(super) fn resolve(r: &Renderer, cam: &Camera, mode: Mode, style: &Style, out
         }
         if n > PARTIALS {
             // All of this pixel's partial fragments, in key order.
-            while next < overflow.len() && (overflow[next].0 as usize) < i {
-                next += 1;
-            }
-            while next < overflow.len() && overflow[next].0 as usize == i {
-                many.push((overflow[next].1, overflow[next].2));
-                next += 1;
-            }
+            let first = overflow.partition_point(|o| (o.0 as usize) < i);
+            many.extend(overflow[first..].iter().take_while(|o| o.0 as usize == i).map(|o| (o.1, o.2)));
             many.sort_unstable_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
         }
         // Front to back. Consecutive partial fragments of one part (a segment's
@@ -105,8 +99,8 @@ pub(super) fn resolve(r: &Renderer, cam: &Camera, mode: Mode, style: &Style, out
         let b = hi.div_ceil(TILE).saturating_mul(TILE).min(chunks_end).max(a);
         fill(&mut out_row[..a * 4], bg_px);
         for px in (a..b).step_by(TILE) {
-            let i = py * f.stride + px;
-            let ranks: &[u32; TILE] = f.rank[i..i + TILE].try_into().expect("tile row");
+            let i = f.at(px, py);
+            let ranks = &f.chunks[i / TILE].rank;
             let slots: &[u32; TILE] = f.slot[i..i + TILE].try_into().expect("tile row");
             let chunk = &mut out_row[px * 4..(px + TILE) * 4];
             let plain_lanes = (0..TILE).filter(|&l| plain && slots[l] == 0 && ranks[l] != NO_RANK).count();
@@ -115,8 +109,7 @@ pub(super) fn resolve(r: &Renderer, cam: &Camera, mode: Mode, style: &Style, out
                 continue;
             }
             if plain_lanes > 0 {
-                let depth: &[f32; TILE] = f.depth[i..i + TILE].try_into().expect("tile row");
-                plain_pixels(simd, &palette, depth, &ranks.map(|k| if k == NO_RANK { 0 } else { k }), chunk);
+                plain_pixels(simd, &palette, &f.chunks[i / TILE].depth, &ranks.map(|k| if k == NO_RANK { 0 } else { k }), chunk);
             }
             if plain_lanes < TILE {
                 for l in (0..TILE).filter(|&l| !(plain && slots[l] == 0 && ranks[l] != NO_RANK)) {
@@ -127,7 +120,7 @@ pub(super) fn resolve(r: &Renderer, cam: &Camera, mode: Mode, style: &Style, out
         // The end of the range past the last whole chunk, then the background.
         let c = hi.max(b);
         for px in b..c {
-            out_row[px * 4..px * 4 + 4].copy_from_slice(&pixel(py * f.stride + px, px, py));
+            out_row[px * 4..px * 4 + 4].copy_from_slice(&pixel(f.at(px, py), px, py));
         }
         fill(&mut out_row[c * 4..], bg_px);
     }

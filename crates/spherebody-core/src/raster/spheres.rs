@@ -145,27 +145,26 @@ pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fi
     s.starts[slot] = (at, y0);
     let rows = &s.rows[at..];
     let constant = img.depth(0.0, 0.0, true) as f32;
-    let (stride, simd, ortho) = (buf.stride, s.simd, img.is_orthographic());
+    let (simd, ortho) = (s.simd, img.is_orthographic());
     walk(buf, img, fill, rows, y0, true, |buf, tx, ty| {
         let (t0, t1) = (tx * TILE, tx * TILE + TILE);
         let mut wrote = false;
         for py in (ty * TILE).max(y0)..(ty * TILE + TILE).min(y0 + rows.len()) {
             let sp = rows[py - y0];
-            let row = py * stride;
             let (a, b) = (sp.fa.max(t0), sp.fb.min(t1));
             if a >= b {
                 continue;
             }
             wrote = true;
             if ortho || fill == Fill::Constant {
-                let at = row + t0;
-                let depth: &mut [f32; TILE] = (&mut buf.depth[at..at + TILE]).try_into().expect("tile row");
-                let ranks: &mut [u32; TILE] = (&mut buf.rank[at..at + TILE]).try_into().expect("tile row");
-                depth_test(simd, depth, ranks, row_depth(img, fill, constant, t0, py), rank, lane_bits(a - t0, b - t0), u32::MAX);
+                let c = buf.at(t0, py) / TILE;
+                let chunk = &mut buf.chunks[c];
+                depth_test(simd, &mut chunk.depth, &mut chunk.rank, row_depth(img, fill, constant, t0, py), rank, lane_bits(a - t0, b - t0), u32::MAX);
             } else {
                 let v = py as f64 + 0.5;
                 for px in a..b {
-                    buf.opaque(row + px, img.depth(px as f64 + 0.5, v, false) as f32, rank);
+                    let i = buf.at(px, py);
+                    buf.opaque(i, img.depth(px as f64 + 0.5, v, false) as f32, rank);
                 }
             }
         }
@@ -206,10 +205,9 @@ pub(crate) fn draw_edges(buf: &mut Fragments, img: &SphereImage, rank: u32, s: &
             if lanes == 0 {
                 continue;
             }
-            let at = py * buf.stride + t0;
-            let depth: &mut [f32; TILE] = (&mut buf.depth[at..at + TILE]).try_into().expect("tile row");
-            let ranks: &mut [u32; TILE] = (&mut buf.rank[at..at + TILE]).try_into().expect("tile row");
-            let (mut won, zs) = depth_test(simd, depth, ranks, row_depth(img, Fill::Antialiased, 0.0, t0, py), rank, lanes, 0);
+            let c = buf.at(t0, py) / TILE;
+            let chunk = &mut buf.chunks[c];
+            let (mut won, zs) = depth_test(simd, &mut chunk.depth, &mut chunk.rank, row_depth(img, Fill::Antialiased, 0.0, t0, py), rank, lanes, 0);
             while won != 0 {
                 let l = won.trailing_zeros() as usize;
                 won &= won - 1;
@@ -259,8 +257,8 @@ fn walk(buf: &mut Fragments, img: &SphereImage, fill: Fill, rows: &[RowSpan], y0
 /// costs no coverage), then its exact covered area. True when it became the opaque fragment.
 #[inline(always)]
 fn edge(buf: &mut Fragments, img: &SphereImage, rank: u32, cov: &mut CircleCoverage, px: usize, py: usize, z: f32) -> bool {
-    let i = py * buf.stride + px;
-    if !wins(z, rank, buf.depth[i], buf.rank[i]) {
+    let i = buf.at(px, py);
+    if !wins(z, rank, buf.depth(i), buf.rank(i)) {
         return false;
     }
     let c = if img.is_orthographic() { cov.pixel(px, py) } else { ellipse_pixel_area(img, px, py) };
