@@ -101,10 +101,12 @@ impl Fragments {
             if lo < hi {
                 for x0 in (lo as usize / TILE * TILE..hi as usize).step_by(TILE) {
                     let c = self.at(x0, y) / TILE;
-                    for l in 0..TILE {
-                        self.chunks[c].depth[l] = if x0 + l < width { f32::INFINITY } else { f32::NEG_INFINITY };
+                    let chunk = &mut self.chunks[c];
+                    chunk.depth = [f32::INFINITY; TILE];
+                    if x0 + TILE > width {
+                        chunk.depth[width - x0..].fill(f32::NEG_INFINITY);
                     }
-                    self.chunks[c].rank = [NO_RANK; TILE];
+                    chunk.rank = [NO_RANK; TILE];
                     self.slot[c * TILE..c * TILE + TILE].fill(0);
                 }
             }

@@ -103,18 +103,25 @@ pub(super) fn resolve(r: &Renderer, cam: &Camera, mode: Mode, style: &Style, out
             let ranks = &f.chunks[i / TILE].rank;
             let slots: &[u32; TILE] = f.slot[i..i + TILE].try_into().expect("tile row");
             let chunk = &mut out_row[px * 4..(px + TILE) * 4];
-            let plain_lanes = (0..TILE).filter(|&l| plain && slots[l] == 0 && ranks[l] != NO_RANK).count();
-            if slots.iter().all(|&s| s == 0) && ranks.iter().all(|&k| k == NO_RANK) {
+            // Lanes with an opaque fragment and no partial one (plain), and lanes with anything.
+            let (mut plain_lanes, mut busy) = (0u32, 0u32);
+            for l in 0..TILE {
+                let (partial, opaque) = (slots[l] != 0, ranks[l] != NO_RANK);
+                plain_lanes |= ((plain & !partial & opaque) as u32) << l;
+                busy |= ((partial | opaque) as u32) << l;
+            }
+            if busy == 0 {
                 fill(chunk, bg_px);
                 continue;
             }
-            if plain_lanes > 0 {
+            if plain_lanes != 0 {
                 plain_pixels(simd, &palette, &f.chunks[i / TILE].depth, &ranks.map(|k| if k == NO_RANK { 0 } else { k }), chunk);
             }
-            if plain_lanes < TILE {
-                for l in (0..TILE).filter(|&l| !(plain && slots[l] == 0 && ranks[l] != NO_RANK)) {
-                    chunk[4 * l..4 * l + 4].copy_from_slice(&pixel(i + l, px + l, py));
-                }
+            let mut rest = !plain_lanes & ((1 << TILE) - 1);
+            while rest != 0 {
+                let l = rest.trailing_zeros() as usize;
+                rest &= rest - 1;
+                chunk[4 * l..4 * l + 4].copy_from_slice(&pixel(i + l, px + l, py));
             }
         }
         // The end of the range past the last whole chunk, then the background.
