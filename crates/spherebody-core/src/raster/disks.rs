@@ -11,7 +11,7 @@
 use super::buffer::{key, wins, Fragments, TILE};
 use super::coverage::CircleCoverage;
 use super::ellipse::SphereImage;
-use super::lanes::{depth_test, lane_bits, RowDepth, Simd};
+use super::lanes::{tile_test, RowDepth, Simd, TileSpans};
 use super::spheres::{centre_span, tile_nearest, Fill, RowSpan};
 
 /// Scratch of the orthographic path, reused across spheres and frames.
@@ -42,12 +42,6 @@ fn half_width(rp2: f64, dv: f64) -> f64 {
     } else {
         -1.0
     }
-}
-
-/// The pixels [a, b) of the tile row starting at t0, as lane bits.
-#[inline(always)]
-fn clipped_bits(a: usize, b: usize, t0: usize) -> u32 {
-    lane_bits(a.clamp(t0, t0 + TILE) - t0, b.clamp(t0, t0 + TILE) - t0)
 }
 
 /// The rows of a circle of centre (cx, cy), pixel radius rp, over the box.
@@ -133,10 +127,10 @@ pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fi
             continue;
         }
         // Per row of the band: the orthographic depth's R² − Δv².
-        let mut base = [0.0f32; TILE];
+        let (mut spans, mut zs) = (TileSpans::default(), [[0.0f32; TILE]; TILE]);
         for py in ra..rb {
             let dv = (py as f64 + 0.5 - cy) as f32;
-            base[py - ra] = rp2 as f32 - dv * dv;
+            spans.base[py % TILE] = rp2 as f32 - dv * dv;
         }
         // Tile by tile (a tile's rows are one block of memory), skipping those it is behind.
         for tx in lo / TILE..(hi - 1) / TILE + 1 {
@@ -145,28 +139,26 @@ pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fi
                 _ => continue,
             }
             let t0 = tx * TILE;
-            let (first, u0) = (buf.at(t0, ty * TILE) / TILE, (t0 as f64 + 0.5 - cx) as f32);
-            let mut wrote = false;
-            for py in ra..rb {
-                let sp = s.rows[py - y0];
-                if sp.cb <= t0 || sp.ca >= t0 + TILE {
-                    continue;
-                }
-                let covered = clipped_bits(sp.fa, sp.fb, t0);
-                let edges = if aa { clipped_bits(sp.ca, sp.fa, t0) | clipped_bits(sp.fb.max(sp.ca), sp.cb, t0) } else { 0 };
-                let z = if fill == Fill::Constant { RowDepth::Constant(constant) } else { RowDepth::Ortho { u0, base: base[py - ra], cz, inv } };
-                let chunk = &mut buf.chunks[first + py % TILE];
-                let (won, zs) = depth_test(simd, &mut chunk.depth, &mut chunk.rank, z, rank, covered | edges, covered);
-                wrote |= won & covered != 0;
-                let mut front = won & edges;
-                while front != 0 {
-                    let l = front.trailing_zeros() as usize;
-                    front &= front - 1;
-                    s.candidates.push(((t0 + l) as u32, py as u32, zs[l]));
-                }
+            let rel = |x: usize| (x as i64 - t0 as i64).clamp(-1, TILE as i64 + 1) as i32;
+            for r in 0..TILE {
+                let py = ty * TILE + r;
+                let sp = if (ra..rb).contains(&py) { s.rows[py - y0] } else { RowSpan::default() };
+                let (fa, fb) = if aa { (sp.fa, sp.fb) } else { (sp.ca, sp.cb) };
+                (spans.ca[r], spans.cb[r], spans.fa[r], spans.fb[r]) = (rel(sp.ca), rel(sp.cb), rel(fa), rel(fb.max(fa)));
             }
-            if wrote {
+            let z = if fill == Fill::Constant { RowDepth::Constant(constant) } else { RowDepth::Ortho { u0: (t0 as f64 + 0.5 - cx) as f32, base: 0.0, cz, inv } };
+            let first = buf.at(t0, ty * TILE) / TILE;
+            let (took, front) = tile_test(simd, &mut buf.chunks[first..first + TILE], &spans, z, rank, aa, &mut zs);
+            if took {
                 buf.update_tile(tx, ty);
+            }
+            for (r, &bits) in front.iter().enumerate() {
+                let mut bits = bits as u32;
+                while bits != 0 {
+                    let l = bits.trailing_zeros() as usize;
+                    bits &= bits - 1;
+                    s.candidates.push(((t0 + l) as u32, (ty * TILE + r) as u32, zs[r][l]));
+                }
             }
         }
     }

@@ -1,10 +1,10 @@
-//! The two per-pixel inner loops, eight pixels at a time: a tile row's depth test (keep the
-//! nearer of each pixel's opaque fragment and a sphere's depth there), and the colour of
-//! plain pixels (one opaque fragment, no partial one). Each has a portable form and an AVX2
+//! The per-pixel inner loops, eight pixels at a time: the depth test of a tile row, or of a
+//! whole tile's rows (keep the nearer of each pixel's opaque fragment and a sphere's depth
+//! there), and the colour of plain pixels (one opaque fragment, no partial one). Each has a portable form and an AVX2
 //! form doing the same IEEE operations in the same order (no fused multiply–add), so both
 //! draw the same bytes; `Simd::detect` picks the AVX2 form where the CPU has it.
 
-use super::buffer::TILE;
+use super::buffer::{Chunk, TILE};
 
 /// Which form of the loops runs.
 #[derive(Clone, Copy, Debug, Default)]
@@ -47,7 +47,7 @@ pub(crate) fn lane_bits(a: usize, b: usize) -> u32 {
 
 /// The sphere's depth in each lane of the tile row.
 #[inline(always)]
-fn row_z(z: RowDepth, l: usize) -> f32 {
+pub(crate) fn row_z(z: RowDepth, l: usize) -> f32 {
     match z {
         RowDepth::Constant(z) => z,
         RowDepth::Ortho { u0, base, cz, inv } => {
@@ -81,6 +81,67 @@ pub(crate) fn depth_test(simd: Simd, depth: &mut [f32; TILE], ranks: &mut [u32; 
         }
     }
     (won, zs)
+}
+
+/// One sphere over the rows of one tile: per row, the lanes [ca, cb) it touches and [fa, fb)
+/// it covers (relative to the tile's first column; ca ≥ cb for a row it misses), and the
+/// row's R² − Δv² (pixels²) for the orthographic depth.
+#[derive(Clone, Copy, Default)]
+pub(crate) struct TileSpans {
+    pub ca: [i32; TILE],
+    pub cb: [i32; TILE],
+    pub fa: [i32; TILE],
+    pub fb: [i32; TILE],
+    pub base: [f32; TILE],
+}
+
+impl TileSpans {
+    /// The sphere's depth over row `r` (for its edge pixels, exactly as the test computes it).
+    #[inline(always)]
+    pub fn row(&self, z: RowDepth, r: usize) -> RowDepth {
+        match z {
+            RowDepth::Ortho { u0, cz, inv, .. } => RowDepth::Ortho { u0, base: self.base[r], cz, inv },
+            constant => constant,
+        }
+    }
+}
+
+/// The depth test of a sphere over the rows of one tile (`chunks`, one per row): covered
+/// pixels in front take the sphere; with `edges`, returns per row the bits of the edge pixels
+/// (touched, not covered) in front, with the sphere's depth in `zs` for those rows. `z`
+/// gives u₀, c_z and inv (its `base` is per row). Returns whether a pixel took the sphere,
+/// and those bits.
+#[inline(always)]
+pub(crate) fn tile_test(simd: Simd, chunks: &mut [Chunk], spans: &TileSpans, z: RowDepth, rank: u32, edges: bool, zs: &mut [[f32; TILE]; TILE]) -> (bool, [u8; TILE]) {
+    #[cfg(target_arch = "x86_64")]
+    if simd.avx2 {
+        // SAFETY: the CPU has AVX2 (`Simd::detect`).
+        return unsafe { avx2::tile_test(chunks, spans, z, rank, edges, zs) };
+    }
+    let _ = simd;
+    let (mut took, mut front) = (false, [0u8; TILE]);
+    for (r, chunk) in chunks.iter_mut().enumerate().take(TILE) {
+        if spans.ca[r] >= spans.cb[r] {
+            continue;
+        }
+        let row = spans.row(z, r);
+        for l in 0..TILE {
+            let z = row_z(row, l);
+            let li = l as i32;
+            let covered = li >= spans.fa[r] && li < spans.fb[r];
+            let touched = li >= spans.ca[r] && li < spans.cb[r];
+            let nearer = z < chunk.depth[l] || (z == chunk.depth[l] && rank < chunk.rank[l]);
+            if nearer && covered {
+                chunk.depth[l] = z;
+                chunk.rank[l] = rank;
+                took = true;
+            } else if nearer && touched && edges {
+                front[r] |= 1 << l;
+            }
+            zs[r][l] = z;
+        }
+    }
+    (took, front)
 }
 
 /// What colours plain pixels: per rank the colour's channels, and the depth cue
@@ -123,7 +184,7 @@ pub(crate) fn plain_pixels(simd: Simd, p: &Palette, depth: &[f32; TILE], ranks: 
 
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{Palette, RowDepth};
+    use super::{Chunk, Palette, RowDepth, TileSpans};
     use std::arch::x86_64::*;
 
     #[inline]
@@ -156,6 +217,52 @@ mod avx2 {
         let mut zs = [0.0f32; 8];
         _mm256_storeu_ps(zs.as_mut_ptr(), z);
         (_mm256_movemask_ps(_mm256_castsi256_ps(win)) as u32, zs)
+    }
+
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn tile_test(chunks: &mut [Chunk], spans: &TileSpans, z: RowDepth, rank: u32, edges: bool, zs: &mut [[f32; 8]; 8]) -> (bool, [u8; 8]) {
+        let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+        let flip = _mm256_set1_epi32(i32::MIN);
+        let rank_flipped = _mm256_set1_epi32((rank ^ 0x8000_0000) as i32);
+        let ranks = _mm256_set1_epi32(rank as i32);
+        let (constant, du2, cz, inv) = match z {
+            RowDepth::Constant(z) => (Some(_mm256_set1_ps(z)), _mm256_setzero_ps(), 0.0, 0.0),
+            RowDepth::Ortho { u0, cz, inv, .. } => {
+                let du = _mm256_add_ps(_mm256_set1_ps(u0), _mm256_cvtepi32_ps(lane));
+                (None, _mm256_mul_ps(du, du), cz, inv)
+            }
+        };
+        let (cz, inv) = (_mm256_set1_ps(cz), _mm256_set1_ps(inv));
+        let (mut took, mut front) = (_mm256_setzero_si256(), [0u8; 8]);
+        for (r, chunk) in chunks.iter_mut().enumerate().take(8) {
+            if spans.ca[r] >= spans.cb[r] {
+                continue;
+            }
+            let z = match constant {
+                Some(z) => z,
+                None => {
+                    let h2 = _mm256_max_ps(_mm256_sub_ps(_mm256_set1_ps(spans.base[r]), du2), _mm256_setzero_ps());
+                    _mm256_sub_ps(cz, _mm256_mul_ps(_mm256_sqrt_ps(h2), inv))
+                }
+            };
+            let within = |a: i32, b: i32| _mm256_and_si256(_mm256_cmpgt_epi32(lane, _mm256_set1_epi32(a - 1)), _mm256_cmpgt_epi32(_mm256_set1_epi32(b), lane));
+            let covered = within(spans.fa[r], spans.fb[r]);
+            let d = _mm256_loadu_ps(chunk.depth.as_ptr());
+            let k = _mm256_loadu_si256(chunk.rank.as_ptr() as *const __m256i);
+            let lower = _mm256_cmpgt_epi32(_mm256_xor_si256(k, flip), rank_flipped);
+            let nearer = _mm256_or_si256(_mm256_castps_si256(_mm256_cmp_ps::<_CMP_LT_OQ>(z, d)), _mm256_and_si256(_mm256_castps_si256(_mm256_cmp_ps::<_CMP_EQ_OQ>(z, d)), lower));
+            let take = _mm256_and_si256(nearer, covered);
+            _mm256_storeu_ps(chunk.depth.as_mut_ptr(), _mm256_blendv_ps(d, z, _mm256_castsi256_ps(take)));
+            _mm256_storeu_si256(chunk.rank.as_mut_ptr() as *mut __m256i, _mm256_blendv_epi8(k, ranks, take));
+            took = _mm256_or_si256(took, take);
+            if edges {
+                let edge = _mm256_andnot_si256(covered, within(spans.ca[r], spans.cb[r]));
+                front[r] = _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_and_si256(nearer, edge))) as u8;
+                _mm256_storeu_ps(zs[r].as_mut_ptr(), z);
+            }
+        }
+        (_mm256_testz_si256(took, took) == 0, front)
     }
 
     #[inline]
