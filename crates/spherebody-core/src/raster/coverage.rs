@@ -143,20 +143,12 @@ impl CircleCoverage {
 
     #[inline]
     fn corner(&self, (x, gx): (f64, f64), (y, w, gw): (f64, f64, f64)) -> f64 {
-        let r = self.r;
-        if x <= -r || y <= -r {
-            return 0.0;
-        }
-        if y >= r {
-            return 2.0 * gx;
-        }
+        // No special cases: beyond the disk w = 0 and G is clamped, which gives the same
+        // values; every choice is a select (no data-dependent branch).
         let gmw = self.half_area - gw; // G(−w)
-        let inner = if x > -w { y * (x.min(w) + w) + if x < w { gx } else { gw } - gmw } else { 0.0 };
-        if y >= 0.0 {
-            2.0 * if x < -w { gx } else { gmw } + inner + if x > w { 2.0 * (gx - gw) } else { 0.0 }
-        } else {
-            inner
-        }
+        let inner = select(x > -w, y * (x.min(w) + w) + select(x < w, gx, gw) - gmw, 0.0);
+        let above = 2.0 * select(x < -w, gx, gmw) + inner + select(x > w, 2.0 * (gx - gw), 0.0);
+        select(y >= 0.0, above, inner)
     }
 
     /// Covered area of pixel (px, py), which must lie in the prepared box.
@@ -166,6 +158,12 @@ impl CircleCoverage {
         let (c0, c1, r0, r1) = (self.col(i), self.col(i + 1), self.row(j), self.row(j + 1));
         (self.corner(c1, r1) - self.corner(c0, r1) - self.corner(c1, r0) + self.corner(c0, r0)).clamp(0.0, 1.0)
     }
+}
+
+/// `if c { a } else { b }` with both sides computed (so that it compiles to a blend).
+#[inline(always)]
+fn select(c: bool, a: f64, b: f64) -> f64 {
+    f64::from_bits((a.to_bits() & (c as u64).wrapping_neg()) | (b.to_bits() & (!c as u64).wrapping_neg()))
 }
 
 /// Signed area of the unit disk ∩ triangle (0, p, q).
