@@ -47,7 +47,7 @@ pub(crate) fn lane_bits(a: usize, b: usize) -> u32 {
 
 /// The sphere's depth in each lane of the tile row.
 #[inline(always)]
-pub(crate) fn row_z(z: RowDepth, l: usize) -> f32 {
+fn row_z(z: RowDepth, l: usize) -> f32 {
     match z {
         RowDepth::Constant(z) => z,
         RowDepth::Ortho { u0, base, cz, inv } => {

@@ -112,7 +112,7 @@ enum Item {
 pub struct Renderer {
     frags: Fragments,
     lines: LineBuffer,
-    pub(crate) sphere_scratch: SphereScratch,
+    sphere_scratch: SphereScratch,
     disk_scratch: disks::DiskScratch,
     poly: PolygonScratch,
     images: Vec<SphereImage>,
@@ -132,6 +132,8 @@ pub struct Renderer {
     depth_range: (f64, f64),
     /// Only the portable code (the tests compare it with the AVX2 forms).
     portable: bool,
+    /// The form of the eight-lane loops this frame runs.
+    pub(crate) simd: lanes::Simd,
 }
 
 fn check(cam: &Camera, scene: &Scene, style: &Style) -> Result<()> {
@@ -274,7 +276,7 @@ impl Renderer {
             return Ok(());
         }
         self.frags.reset(cam.width, cam.height);
-        self.sphere_scratch.simd = if self.portable { lanes::Simd::portable() } else { lanes::Simd::detect() };
+        self.simd = if self.portable { lanes::Simd::portable() } else { lanes::Simd::detect() };
         #[cfg(target_arch = "x86_64")]
         if !self.portable && std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
             // SAFETY: the CPU has the features the function is compiled for.
@@ -300,13 +302,13 @@ impl Renderer {
         // the order).
         self.sphere_scratch.clear();
         self.disk_scratch.clear();
-        let simd = self.sphere_scratch.simd;
+        let simd = self.simd;
         for (slot, &i) in self.near_first.iter().enumerate() {
             let (img, rank) = (&self.images[i as usize], self.image_rank[i as usize]);
             if img.is_orthographic() {
                 disks::draw_covered(&mut self.frags, img, rank, fill, simd, &mut self.disk_scratch, slot);
             } else {
-                spheres::draw_covered(&mut self.frags, img, rank, fill, &mut self.sphere_scratch, slot);
+                spheres::draw_covered(&mut self.frags, img, rank, fill, simd, &mut self.sphere_scratch, slot);
             }
         }
         for (p, &rank) in self.projected.iter().zip(&self.polygon_rank) {

@@ -88,7 +88,7 @@ pub(super) fn resolve(r: &Renderer, cam: &Camera, mode: Mode, style: &Style, out
         let color = [acc[0] + trans * color[0], acc[1] + trans * color[1], acc[2] + trans * color[2]];
         quantize(color)
     };
-    let simd = r.sphere_scratch.simd;
+    let simd = r.simd;
     // Whole chunks of eight from the touched range's tile boundary; pixels of a chunk outside
     // the range are empty (background).
     let chunks_end = w / TILE * TILE;

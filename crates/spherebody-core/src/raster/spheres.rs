@@ -1,17 +1,17 @@
-//! Spheres into the depth buffer. A pixel belongs to a solid disk when its centre is inside
-//! the image ellipse (the chord of its row); with anti-aliasing, pixels whose square lies
-//! wholly inside (all four corners: the image is convex) are opaque and the others on the
-//! row's extent get their exact covered area. Depth is the sphere's frontmost point (the
-//! seed) or the exact surface depth along the pixel's ray.
+//! Spheres in perspective, whose images are ellipses (orthographic ones take the faster
+//! `disks` path; the shared pieces live here). A pixel belongs to a solid disk when its
+//! centre is inside the image ellipse (the chord of its row); with anti-aliasing, pixels whose
+//! square lies wholly inside (all four corners: the image is convex) are opaque and the others
+//! on the row's extent get their exact covered area. Depth is the sphere's frontmost point
+//! (the seed) or the exact surface depth along the pixel's ray.
 //!
-//! Each sphere's row spans are found once; the image is then walked tile by tile (8 × 8).
-//! A tile whose opaque depths are all nearer than the sphere's nearest point over the tile
-//! is skipped whole (hierarchical z: drawn nearest first, most of a body's hidden surface
-//! never reaches the per-pixel work). Inside a tile a row's covered pixels are eight lanes
-//! of one depth comparison (orthographic depth in f32, so that it vectorises).
+//! Each sphere's row spans are found once; the image is then walked tile by tile (8 × 8),
+//! skipping tiles whose opaque depths are all nearer than the sphere's front. Pass 1 draws
+//! the covered pixels of every sphere, pass 2 their edge pixels, so that hidden edges fail the
+//! depth test before any coverage is computed.
 
 use super::buffer::{key, wins, Fragments, TILE};
-use super::coverage::{disk_polygon_area, CircleCoverage};
+use super::coverage::disk_polygon_area;
 use super::ellipse::SphereImage;
 use super::lanes::{depth_test, lane_bits, RowDepth, Simd};
 use glam::DVec2;
@@ -40,8 +40,6 @@ pub(crate) struct SphereScratch {
     /// Every sphere's row spans, and where each sphere's start (with its first row).
     rows: Vec<RowSpan>,
     starts: Vec<(usize, usize)>,
-    cov: CircleCoverage,
-    pub simd: Simd,
 }
 
 impl SphereScratch {
@@ -117,21 +115,10 @@ pub(super) fn tile_nearest(img: &SphereImage, fill: Fill, tx: usize, ty: usize) 
     (h2 > 0.0).then(|| img.c.z - h2.sqrt() * (img.r * img.l[0]) - margin)
 }
 
-/// The sphere's depth over the tile row starting at pixel `px0` of row `py`.
-#[inline(always)]
-fn row_depth(img: &SphereImage, fill: Fill, constant: f32, px0: usize, py: usize) -> RowDepth {
-    if fill == Fill::Constant {
-        return RowDepth::Constant(constant);
-    }
-    let rp = 1.0 / img.l[0];
-    let dv = (py as f64 + 0.5 - img.center.y) as f32;
-    RowDepth::Ortho { u0: (px0 as f64 + 0.5 - img.center.x) as f32, base: (rp * rp) as f32 - dv * dv, cz: img.c.z as f32, inv: (img.r / rp) as f32 }
-}
-
 /// Pass 1 of a sphere: its row spans (kept in the scratch under `slot` for pass 2) and the
 /// pixels it covers wholly (all of them without anti-aliasing).
 #[inline(always)]
-pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fill: Fill, s: &mut SphereScratch, slot: usize) {
+pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fill: Fill, simd: Simd, s: &mut SphereScratch, slot: usize) {
     if s.starts.len() <= slot {
         s.starts.resize(slot + 1, (0, 0));
     }
@@ -145,7 +132,6 @@ pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fi
     s.starts[slot] = (at, y0);
     let rows = &s.rows[at..];
     let constant = img.depth(0.0, 0.0, true) as f32;
-    let (simd, ortho) = (s.simd, img.is_orthographic());
     walk(buf, img, fill, rows, y0, true, |buf, tx, ty| {
         let (t0, t1) = (tx * TILE, tx * TILE + TILE);
         let mut wrote = false;
@@ -156,10 +142,10 @@ pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fi
                 continue;
             }
             wrote = true;
-            if ortho || fill == Fill::Constant {
+            if fill == Fill::Constant {
                 let c = buf.at(t0, py) / TILE;
                 let chunk = &mut buf.chunks[c];
-                depth_test(simd, &mut chunk.depth, &mut chunk.rank, row_depth(img, fill, constant, t0, py), rank, lane_bits(a - t0, b - t0), u32::MAX);
+                depth_test(simd, &mut chunk.depth, &mut chunk.rank, RowDepth::Constant(constant), rank, lane_bits(a - t0, b - t0), u32::MAX);
             } else {
                 let v = py as f64 + 0.5;
                 for px in a..b {
@@ -181,10 +167,6 @@ pub(crate) fn draw_edges(buf: &mut Fragments, img: &SphereImage, rank: u32, s: &
     };
     let (at, y0) = s.starts[slot];
     let rows = &s.rows[at..at + (bx.3 - bx.2)];
-    let (cov, simd, ortho) = (&mut s.cov, s.simd, img.is_orthographic());
-    if img.is_orthographic() {
-        cov.prepare(img.center.x, img.center.y, 1.0 / img.l[0], bx);
-    }
     walk(buf, img, Fill::Antialiased, rows, y0, false, |buf, tx, ty| {
         let (t0, t1) = (tx * TILE, tx * TILE + TILE);
         let mut wrote = false;
@@ -192,26 +174,9 @@ pub(crate) fn draw_edges(buf: &mut Fragments, img: &SphereImage, rank: u32, s: &
             let sp = rows[py - y0];
             let left = sp.ca.max(t0)..sp.fa.min(t1);
             let right = sp.fb.max(sp.ca).max(t0)..sp.cb.min(t1);
-            if !ortho {
-                for px in left.chain(right) {
-                    let z = img.depth(px as f64 + 0.5, py as f64 + 0.5, false) as f32;
-                    wrote |= edge(buf, img, rank, cov, px, py, z);
-                }
-                continue;
-            }
-            // Orthographic: the depth test of the row's edge pixels in one go, then the
-            // coverage of those in front.
-            let lanes = lane_bits(left.start - t0, left.end.max(left.start) - t0) | lane_bits(right.start - t0, right.end.max(right.start) - t0);
-            if lanes == 0 {
-                continue;
-            }
-            let c = buf.at(t0, py) / TILE;
-            let chunk = &mut buf.chunks[c];
-            let (mut won, zs) = depth_test(simd, &mut chunk.depth, &mut chunk.rank, row_depth(img, Fill::Antialiased, 0.0, t0, py), rank, lanes, 0);
-            while won != 0 {
-                let l = won.trailing_zeros() as usize;
-                won &= won - 1;
-                wrote |= edge(buf, img, rank, cov, t0 + l, py, zs[l]);
+            for px in left.chain(right) {
+                let z = img.depth(px as f64 + 0.5, py as f64 + 0.5, false) as f32;
+                wrote |= edge(buf, img, rank, px, py, z);
             }
         }
         wrote
@@ -256,12 +221,12 @@ fn walk(buf: &mut Fragments, img: &SphereImage, fill: Fill, rows: &[RowSpan], y0
 /// An anti-aliased edge pixel at depth `z`: depth first (an edge behind an opaque fragment
 /// costs no coverage), then its exact covered area. True when it became the opaque fragment.
 #[inline(always)]
-fn edge(buf: &mut Fragments, img: &SphereImage, rank: u32, cov: &mut CircleCoverage, px: usize, py: usize, z: f32) -> bool {
+fn edge(buf: &mut Fragments, img: &SphereImage, rank: u32, px: usize, py: usize, z: f32) -> bool {
     let i = buf.at(px, py);
     if !wins(z, rank, buf.depth(i), buf.rank(i)) {
         return false;
     }
-    let c = if img.is_orthographic() { cov.pixel(px, py) } else { ellipse_pixel_area(img, px, py) };
+    let c = ellipse_pixel_area(img, px, py);
     if c >= 1.0 {
         buf.opaque(i, z, rank);
         return true;
