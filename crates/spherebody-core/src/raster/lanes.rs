@@ -163,6 +163,63 @@ impl Palette {
     }
 }
 
+/// What the shaded mode adds: per rank the Lambert term's inputs. Orthographic spheres have
+/// their image's centre and 1 / radius (pixels), the normal at a pixel being
+/// (Δu/r, Δv/r, −√(1 − …)); polygons a constant term in `flat` (`inv_r` 0); other items
+/// (spheres in perspective) `flat` < 0: they are shaded one pixel at a time elsewhere.
+pub(crate) struct Shading {
+    pub cx: Vec<f32>,
+    pub cy: Vec<f32>,
+    pub inv_r: Vec<f32>,
+    pub flat: Vec<f32>,
+    /// Unit vector toward the light, camera frame.
+    pub light: [f32; 3],
+}
+
+impl Shading {
+    /// Whether rank `k` is shaded here.
+    #[inline(always)]
+    pub fn covers(&self, k: usize) -> bool {
+        self.inv_r[k] > 0.0 || self.flat[k] >= 0.0
+    }
+
+    /// 0.25 + 0.75 max(n · light, 0) at pixel (u, v) (centres, f32) for rank `k`.
+    #[inline(always)]
+    pub fn lambert(&self, k: usize, u: f32, v: f32) -> f32 {
+        if self.inv_r[k] <= 0.0 {
+            return self.flat[k];
+        }
+        let (nx, ny) = ((u - self.cx[k]) * self.inv_r[k], (v - self.cy[k]) * self.inv_r[k]);
+        let s = nx * nx + ny * ny;
+        // Past the rim (an edge pixel wholly covered): the rim's normal.
+        let t = s.max(1.0).sqrt();
+        let (nx, ny, nz) = (nx / t, ny / t, -(1.0 - s.min(1.0)).sqrt());
+        let [lx, ly, lz] = self.light;
+        0.25 + 0.75 * (nx * lx + ny * ly + nz * lz).max(0.0)
+    }
+}
+
+/// Shaded RGBA8 of eight plain pixels of row `py` from column `px0` whose ranks are all
+/// covered by `shading`: each channel (colour · Lambert · (0.6 + 0.4 cue) · 255 + ½).
+#[inline(always)]
+pub(crate) fn shaded_pixels(simd: Simd, p: &Palette, shading: &Shading, depth: &[f32; TILE], ranks: &[u32; TILE], px0: usize, py: usize, out: &mut [u8]) {
+    #[cfg(target_arch = "x86_64")]
+    if simd.avx2 && ranks.iter().all(|&k| (k as usize) < p.red.len() && (k as usize) < shading.cx.len()) {
+        // SAFETY: AVX2 is present; every rank indexes the tables (checked just above); `out`
+        // holds 32 bytes (the slice index below panics otherwise).
+        unsafe { avx2::shaded_pixels(p, shading, depth, ranks, px0, py, &mut out[..4 * TILE]) };
+        return;
+    }
+    let _ = simd;
+    let v = py as f32 + 0.5;
+    for l in 0..TILE {
+        let k = ranks[l] as usize;
+        let lit = shading.lambert(k, px0 as f32 + (l as f32 + 0.5), v) * (0.6 + 0.4 * p.cue(depth[l]));
+        let px = [(p.red[k] * lit * 255.0 + 0.5) as u8, (p.green[k] * lit * 255.0 + 0.5) as u8, (p.blue[k] * lit * 255.0 + 0.5) as u8, 255];
+        out[4 * l..4 * l + 4].copy_from_slice(&px);
+    }
+}
+
 /// RGBA8 of eight plain pixels: each channel (colour · cue · 255 + ½) truncated, saturating.
 #[inline(always)]
 pub(crate) fn plain_pixels(simd: Simd, p: &Palette, depth: &[f32; TILE], ranks: &[u32; TILE], out: &mut [u8]) {
@@ -184,7 +241,7 @@ pub(crate) fn plain_pixels(simd: Simd, p: &Palette, depth: &[f32; TILE], ranks: 
 
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{Chunk, Palette, RowDepth, TileSpans};
+    use super::{Chunk, Palette, RowDepth, Shading, TileSpans};
     use std::arch::x86_64::*;
 
     #[inline]
@@ -267,21 +324,55 @@ mod avx2 {
 
     #[inline]
     #[target_feature(enable = "avx2")]
+    #[allow(clippy::too_many_arguments)]
+    pub(super) unsafe fn shaded_pixels(p: &Palette, sh: &Shading, depth: &[f32; 8], ranks: &[u32; 8], px0: usize, py: usize, out: &mut [u8]) {
+        let k = _mm256_loadu_si256(ranks.as_ptr() as *const __m256i);
+        let gather = |table: &[f32]| _mm256_i32gather_ps::<4>(table.as_ptr(), k);
+        let (zero, one) = (_mm256_setzero_ps(), _mm256_set1_ps(1.0));
+        // Lambert on an orthographic sphere, and the flat term; chosen per lane.
+        let u = _mm256_add_ps(_mm256_set1_ps(px0 as f32), _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)), _mm256_set1_ps(0.5)));
+        let inv_r = gather(&sh.inv_r);
+        let nx = _mm256_mul_ps(_mm256_sub_ps(u, gather(&sh.cx)), inv_r);
+        let ny = _mm256_mul_ps(_mm256_sub_ps(_mm256_set1_ps(py as f32 + 0.5), gather(&sh.cy)), inv_r);
+        let s = _mm256_add_ps(_mm256_mul_ps(nx, nx), _mm256_mul_ps(ny, ny));
+        let t = _mm256_sqrt_ps(_mm256_max_ps(s, one));
+        let (nx, ny) = (_mm256_div_ps(nx, t), _mm256_div_ps(ny, t));
+        let nz = _mm256_xor_ps(_mm256_set1_ps(-0.0), _mm256_sqrt_ps(_mm256_sub_ps(one, _mm256_min_ps(s, one))));
+        let [lx, ly, lz] = sh.light;
+        let dot = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(nx, _mm256_set1_ps(lx)), _mm256_mul_ps(ny, _mm256_set1_ps(ly))), _mm256_mul_ps(nz, _mm256_set1_ps(lz)));
+        let round = _mm256_add_ps(_mm256_set1_ps(0.25), _mm256_mul_ps(_mm256_set1_ps(0.75), _mm256_max_ps(dot, zero)));
+        let sphere = _mm256_cmp_ps::<_CMP_GT_OQ>(inv_r, zero);
+        let lambert = _mm256_blendv_ps(gather(&sh.flat), round, sphere);
+        // The cue, as `Palette::cue`.
+        let z = _mm256_loadu_ps(depth.as_ptr());
+        let t = _mm256_div_ps(_mm256_sub_ps(z, _mm256_set1_ps(p.z_near)), _mm256_set1_ps(p.span));
+        let t = _mm256_min_ps(_mm256_max_ps(t, zero), one);
+        let g = _mm256_add_ps(_mm256_set1_ps(p.near), _mm256_mul_ps(_mm256_set1_ps(p.far - p.near), t));
+        let lit = _mm256_mul_ps(lambert, _mm256_add_ps(_mm256_set1_ps(0.6), _mm256_mul_ps(_mm256_set1_ps(0.4), g)));
+        store_rgba(out, k, p, lit);
+    }
+
+    /// Colour · factor per lane to RGBA8, as `as u8` does: clamp to [0, 255], truncate.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    unsafe fn store_rgba(out: &mut [u8], k: __m256i, p: &Palette, factor: __m256) {
+        let channel = |table: &[f32]| {
+            let c = _mm256_i32gather_ps::<4>(table.as_ptr(), k);
+            let v = _mm256_add_ps(_mm256_mul_ps(_mm256_mul_ps(c, factor), _mm256_set1_ps(255.0)), _mm256_set1_ps(0.5));
+            _mm256_cvttps_epi32(_mm256_min_ps(_mm256_max_ps(v, _mm256_setzero_ps()), _mm256_set1_ps(255.0)))
+        };
+        let (r, g, b) = (channel(&p.red), channel(&p.green), channel(&p.blue));
+        let px = _mm256_or_si256(_mm256_or_si256(r, _mm256_slli_epi32::<8>(g)), _mm256_or_si256(_mm256_slli_epi32::<16>(b), _mm256_set1_epi32(0xff00_0000u32 as i32)));
+        _mm256_storeu_si256(out.as_mut_ptr() as *mut __m256i, px);
+    }
+
+    #[inline]
+    #[target_feature(enable = "avx2")]
     pub(super) unsafe fn plain_pixels(p: &Palette, depth: &[f32; 8], ranks: &[u32; 8], out: &mut [u8]) {
         let z = _mm256_loadu_ps(depth.as_ptr());
         let t = _mm256_div_ps(_mm256_sub_ps(z, _mm256_set1_ps(p.z_near)), _mm256_set1_ps(p.span));
         let t = _mm256_min_ps(_mm256_max_ps(t, _mm256_setzero_ps()), _mm256_set1_ps(1.0));
         let g = _mm256_add_ps(_mm256_set1_ps(p.near), _mm256_mul_ps(_mm256_set1_ps(p.far - p.near), t));
-        let k = _mm256_loadu_si256(ranks.as_ptr() as *const __m256i);
-        let channel = |table: &[f32]| {
-            let c = _mm256_i32gather_ps::<4>(table.as_ptr(), k);
-            let v = _mm256_add_ps(_mm256_mul_ps(_mm256_mul_ps(c, g), _mm256_set1_ps(255.0)), _mm256_set1_ps(0.5));
-            // `as u8` saturates (NaN to 0): clamp to [0, 255] first, then truncate.
-            let v = _mm256_min_ps(_mm256_max_ps(v, _mm256_setzero_ps()), _mm256_set1_ps(255.0));
-            _mm256_cvttps_epi32(v)
-        };
-        let (r, gr, b) = (channel(&p.red), channel(&p.green), channel(&p.blue));
-        let px = _mm256_or_si256(_mm256_or_si256(r, _mm256_slli_epi32::<8>(gr)), _mm256_or_si256(_mm256_slli_epi32::<16>(b), _mm256_set1_epi32(0xff00_0000u32 as i32)));
-        _mm256_storeu_si256(out.as_mut_ptr() as *mut __m256i, px);
+        store_rgba(out, _mm256_loadu_si256(ranks.as_ptr() as *const __m256i), p, g);
     }
 }
