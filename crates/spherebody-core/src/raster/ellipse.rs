@@ -149,24 +149,6 @@ impl SphereImage {
         }
     }
 
-    /// The visible surface point along the ray through (u, v), camera frame (rim outside).
-    pub fn surface_point(&self, u: f64, v: f64) -> DVec3 {
-        match self.proj {
-            Proj::Ortho { inv_scale } => {
-                let (x, y) = ((u - self.center.x) * inv_scale, (v - self.center.y) * inv_scale);
-                let rho = (x * x + y * y).sqrt();
-                let (x, y) = if rho > self.r { (x * self.r / rho, y * self.r / rho) } else { (x, y) };
-                DVec3::new(self.c.x + x, self.c.y + y, self.depth(u, v, false))
-            }
-            Proj::Persp { fx, fy, cx, cy, .. } => DVec3::new((u - cx) / fx, (v - cy) / fy, 1.0) * self.depth(u, v, false),
-        }
-    }
-
-    /// Outward surface normal at the visible point along the ray through (u, v).
-    pub fn normal(&self, u: f64, v: f64) -> DVec3 {
-        ((self.surface_point(u, v) - self.c) / self.r).normalize_or(DVec3::NEG_Z)
-    }
-
     /// Signed distance in pixels from (u, v) to the outline (exact for circles, first order
     /// for ellipses).
     pub fn outline_distance(&self, u: f64, v: f64) -> f64 {

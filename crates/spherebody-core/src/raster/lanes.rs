@@ -32,7 +32,14 @@ impl Simd {
 #[derive(Clone, Copy, Debug)]
 pub(crate) enum RowDepth {
     Constant(f32),
-    Ortho { u0: f32, base: f32, cz: f32, inv: f32 },
+    Ortho {
+        u0: f32,
+        base: f32,
+        cz: f32,
+        inv: f32,
+    },
+    /// Computed already (perspective).
+    Lanes([f32; TILE]),
 }
 
 /// The lanes [a, b) as bits.
@@ -50,6 +57,7 @@ pub(crate) fn lane_bits(a: usize, b: usize) -> u32 {
 fn row_z(z: RowDepth, l: usize) -> f32 {
     match z {
         RowDepth::Constant(z) => z,
+        RowDepth::Lanes(z) => z[l],
         RowDepth::Ortho { u0, base, cz, inv } => {
             let du = u0 + l as f32;
             cz - (base - du * du).max(0.0).sqrt() * inv
@@ -165,42 +173,50 @@ impl Palette {
 
 /// What the shaded mode adds: per rank the Lambert term's inputs. Orthographic spheres have
 /// their image's centre and 1 / radius (pixels), the normal at a pixel being
-/// (Δu/r, Δv/r, −√(1 − …)); polygons a constant term in `flat` (`inv_r` 0); other items
-/// (spheres in perspective) `flat` < 0: they are shaded one pixel at a time elsewhere.
+/// (Δu/r, Δv/r, −√(1 − …)); spheres in perspective their camera-frame centre and 1 / radius,
+/// the normal being that of the surface point at the pixel's depth along its ray; polygons a
+/// constant term in `flat`.
 pub(crate) struct Shading {
     pub cx: Vec<f32>,
     pub cy: Vec<f32>,
     pub inv_r: Vec<f32>,
+    pub centre: [Vec<f32>; 3],
+    pub inv_radius: Vec<f32>,
+    /// Polygons' term; −1 for spheres.
     pub flat: Vec<f32>,
     /// Unit vector toward the light, camera frame.
     pub light: [f32; 3],
+    /// Perspective camera: fx, fy, cx, cy (pixels).
+    pub camera: [f32; 4],
 }
 
 impl Shading {
-    /// Whether rank `k` is shaded here.
+    /// 0.25 + 0.75 max(n · light, 0) at pixel (u, v) (centres, f32) and depth z for rank `k`.
     #[inline(always)]
-    pub fn covers(&self, k: usize) -> bool {
-        self.inv_r[k] > 0.0 || self.flat[k] >= 0.0
-    }
-
-    /// 0.25 + 0.75 max(n · light, 0) at pixel (u, v) (centres, f32) for rank `k`.
-    #[inline(always)]
-    pub fn lambert(&self, k: usize, u: f32, v: f32) -> f32 {
-        if self.inv_r[k] <= 0.0 {
-            return self.flat[k];
-        }
-        let (nx, ny) = ((u - self.cx[k]) * self.inv_r[k], (v - self.cy[k]) * self.inv_r[k]);
-        let s = nx * nx + ny * ny;
-        // Past the rim (an edge pixel wholly covered): the rim's normal.
-        let t = s.max(1.0).sqrt();
-        let (nx, ny, nz) = (nx / t, ny / t, -(1.0 - s.min(1.0)).sqrt());
+    pub fn lambert(&self, k: usize, u: f32, v: f32, z: f32) -> f32 {
         let [lx, ly, lz] = self.light;
+        let (nx, ny, nz) = if self.inv_r[k] > 0.0 {
+            let (nx, ny) = ((u - self.cx[k]) * self.inv_r[k], (v - self.cy[k]) * self.inv_r[k]);
+            let s = nx * nx + ny * ny;
+            // Past the rim (an edge pixel wholly covered): the rim's normal.
+            let t = s.max(1.0).sqrt();
+            (nx / t, ny / t, -(1.0 - s.min(1.0)).sqrt())
+        } else if self.inv_radius[k] > 0.0 {
+            let [fx, fy, ccx, ccy] = self.camera;
+            let ir = self.inv_radius[k];
+            let nx = (z * ((u - ccx) / fx) - self.centre[0][k]) * ir;
+            let ny = (z * ((v - ccy) / fy) - self.centre[1][k]) * ir;
+            let nz = (z - self.centre[2][k]) * ir;
+            let t = (nx * nx + ny * ny + nz * nz).sqrt().max(1e-6);
+            (nx / t, ny / t, nz / t)
+        } else {
+            return self.flat[k];
+        };
         0.25 + 0.75 * (nx * lx + ny * ly + nz * lz).max(0.0)
     }
 }
 
-/// Shaded RGBA8 of eight plain pixels of row `py` from column `px0` whose ranks are all
-/// covered by `shading`: each channel (colour · Lambert · (0.6 + 0.4 cue) · 255 + ½).
+/// Shaded RGBA8 of eight plain pixels of row `py` from column `px0`: each channel (colour · Lambert · (0.6 + 0.4 cue) · 255 + ½).
 #[inline(always)]
 pub(crate) fn shaded_pixels(simd: Simd, p: &Palette, shading: &Shading, depth: &[f32; TILE], ranks: &[u32; TILE], px0: usize, py: usize, out: &mut [u8]) {
     #[cfg(target_arch = "x86_64")]
@@ -214,7 +230,7 @@ pub(crate) fn shaded_pixels(simd: Simd, p: &Palette, shading: &Shading, depth: &
     let v = py as f32 + 0.5;
     for l in 0..TILE {
         let k = ranks[l] as usize;
-        let lit = shading.lambert(k, px0 as f32 + (l as f32 + 0.5), v) * (0.6 + 0.4 * p.cue(depth[l]));
+        let lit = shading.lambert(k, px0 as f32 + (l as f32 + 0.5), v, depth[l]) * (0.6 + 0.4 * p.cue(depth[l]));
         let px = [(p.red[k] * lit * 255.0 + 0.5) as u8, (p.green[k] * lit * 255.0 + 0.5) as u8, (p.blue[k] * lit * 255.0 + 0.5) as u8, 255];
         out[4 * l..4 * l + 4].copy_from_slice(&px);
     }
@@ -250,6 +266,7 @@ mod avx2 {
         let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
         let z = match z {
             RowDepth::Constant(z) => _mm256_set1_ps(z),
+            RowDepth::Lanes(z) => _mm256_loadu_ps(z.as_ptr()),
             RowDepth::Ortho { u0, base, cz, inv } => {
                 let du = _mm256_add_ps(_mm256_set1_ps(u0), _mm256_cvtepi32_ps(lane));
                 let h2 = _mm256_max_ps(_mm256_sub_ps(_mm256_set1_ps(base), _mm256_mul_ps(du, du)), _mm256_setzero_ps());
@@ -285,6 +302,7 @@ mod avx2 {
         let ranks = _mm256_set1_epi32(rank as i32);
         let (constant, du2, cz, inv) = match z {
             RowDepth::Constant(z) => (Some(_mm256_set1_ps(z)), _mm256_setzero_ps(), 0.0, 0.0),
+            RowDepth::Lanes(z) => (Some(_mm256_loadu_ps(z.as_ptr())), _mm256_setzero_ps(), 0.0, 0.0),
             RowDepth::Ortho { u0, cz, inv, .. } => {
                 let du = _mm256_add_ps(_mm256_set1_ps(u0), _mm256_cvtepi32_ps(lane));
                 (None, _mm256_mul_ps(du, du), cz, inv)
@@ -329,22 +347,32 @@ mod avx2 {
         let k = _mm256_loadu_si256(ranks.as_ptr() as *const __m256i);
         let gather = |table: &[f32]| _mm256_i32gather_ps::<4>(table.as_ptr(), k);
         let (zero, one) = (_mm256_setzero_ps(), _mm256_set1_ps(1.0));
-        // Lambert on an orthographic sphere, and the flat term; chosen per lane.
+        // Lambert on an orthographic sphere, on a sphere in perspective, and the flat term;
+        // chosen per lane.
         let u = _mm256_add_ps(_mm256_set1_ps(px0 as f32), _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)), _mm256_set1_ps(0.5)));
+        let v = _mm256_set1_ps(py as f32 + 0.5);
+        let z = _mm256_loadu_ps(depth.as_ptr());
         let inv_r = gather(&sh.inv_r);
         let nx = _mm256_mul_ps(_mm256_sub_ps(u, gather(&sh.cx)), inv_r);
-        let ny = _mm256_mul_ps(_mm256_sub_ps(_mm256_set1_ps(py as f32 + 0.5), gather(&sh.cy)), inv_r);
+        let ny = _mm256_mul_ps(_mm256_sub_ps(v, gather(&sh.cy)), inv_r);
         let s = _mm256_add_ps(_mm256_mul_ps(nx, nx), _mm256_mul_ps(ny, ny));
         let t = _mm256_sqrt_ps(_mm256_max_ps(s, one));
-        let (nx, ny) = (_mm256_div_ps(nx, t), _mm256_div_ps(ny, t));
-        let nz = _mm256_xor_ps(_mm256_set1_ps(-0.0), _mm256_sqrt_ps(_mm256_sub_ps(one, _mm256_min_ps(s, one))));
+        let ortho = [_mm256_div_ps(nx, t), _mm256_div_ps(ny, t), _mm256_xor_ps(_mm256_set1_ps(-0.0), _mm256_sqrt_ps(_mm256_sub_ps(one, _mm256_min_ps(s, one))))];
+        let [fx, fy, ccx, ccy] = sh.camera;
+        let ir = gather(&sh.inv_radius);
+        let px = _mm256_mul_ps(_mm256_sub_ps(_mm256_mul_ps(z, _mm256_div_ps(_mm256_sub_ps(u, _mm256_set1_ps(ccx)), _mm256_set1_ps(fx))), gather(&sh.centre[0])), ir);
+        let py_ = _mm256_mul_ps(_mm256_sub_ps(_mm256_mul_ps(z, _mm256_div_ps(_mm256_sub_ps(v, _mm256_set1_ps(ccy)), _mm256_set1_ps(fy))), gather(&sh.centre[1])), ir);
+        let pz = _mm256_mul_ps(_mm256_sub_ps(z, gather(&sh.centre[2])), ir);
+        let len = _mm256_max_ps(_mm256_sqrt_ps(_mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(px, px), _mm256_mul_ps(py_, py_)), _mm256_mul_ps(pz, pz))), _mm256_set1_ps(1e-6));
+        let persp = [_mm256_div_ps(px, len), _mm256_div_ps(py_, len), _mm256_div_ps(pz, len)];
+        let is_ortho = _mm256_cmp_ps::<_CMP_GT_OQ>(inv_r, zero);
+        let n: [__m256; 3] = std::array::from_fn(|a| _mm256_blendv_ps(persp[a], ortho[a], is_ortho));
         let [lx, ly, lz] = sh.light;
-        let dot = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(nx, _mm256_set1_ps(lx)), _mm256_mul_ps(ny, _mm256_set1_ps(ly))), _mm256_mul_ps(nz, _mm256_set1_ps(lz)));
+        let dot = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(n[0], _mm256_set1_ps(lx)), _mm256_mul_ps(n[1], _mm256_set1_ps(ly))), _mm256_mul_ps(n[2], _mm256_set1_ps(lz)));
         let round = _mm256_add_ps(_mm256_set1_ps(0.25), _mm256_mul_ps(_mm256_set1_ps(0.75), _mm256_max_ps(dot, zero)));
-        let sphere = _mm256_cmp_ps::<_CMP_GT_OQ>(inv_r, zero);
+        let sphere = _mm256_or_ps(is_ortho, _mm256_cmp_ps::<_CMP_GT_OQ>(ir, zero));
         let lambert = _mm256_blendv_ps(gather(&sh.flat), round, sphere);
         // The cue, as `Palette::cue`.
-        let z = _mm256_loadu_ps(depth.as_ptr());
         let t = _mm256_div_ps(_mm256_sub_ps(z, _mm256_set1_ps(p.z_near)), _mm256_set1_ps(p.span));
         let t = _mm256_min_ps(_mm256_max_ps(t, zero), one);
         let g = _mm256_add_ps(_mm256_set1_ps(p.near), _mm256_mul_ps(_mm256_set1_ps(p.far - p.near), t));

@@ -4,7 +4,7 @@
 //! Lambert lighting from the per-pixel normal (free on a sphere, the plane's on a polygon).
 
 use super::buffer::{key_depth, key_rank, EMPTY, NO_RANK, PARTIALS, TILE};
-use super::camera::Camera;
+use super::camera::{Camera, Projection};
 use super::lanes::{plain_pixels, shaded_pixels, Palette, Shading};
 use super::{to_u8, Item, Mode, Renderer, Style};
 use glam::DVec3;
@@ -18,22 +18,13 @@ pub(super) fn resolve(r: &Renderer, cam: &Camera, mode: Mode, style: &Style, out
     let cue = |z: f32| near + (far - near) * ((z - zn as f32) / span).clamp(0.0, 1.0);
     let colors: Vec<[f32; 3]> = r.items.iter().map(|i| i.1.map(|c| c as f32)).collect();
     let light = DVec3::new(-0.4, -0.6, -1.0).normalize();
-    let shading = (mode == Mode::Shaded).then(|| shading(r, light));
+    let shading = (mode == Mode::Shaded).then(|| shading(r, cam, light));
     let shade = |k: u64, px: usize, py: usize| -> [f32; 3] {
         let rank = key_rank(k) as usize;
         let g = cue(key_depth(k));
         let c = colors[rank];
         let Some(sh) = &shading else { return [c[0] * g, c[1] * g, c[2] * g] };
-        if sh.covers(rank) {
-            let lit = sh.lambert(rank, px as f32 + 0.5, py as f32 + 0.5) * (0.6 + 0.4 * g);
-            return [c[0] * lit, c[1] * lit, c[2] * lit];
-        }
-        let (u, v) = (px as f64 + 0.5, py as f64 + 0.5);
-        let n = match r.items[rank].0 {
-            Item::Sphere { image } => r.images[image].normal(u, v),
-            Item::Polygon { index } => r.projected[index].normal,
-        };
-        let lit = (0.25 + 0.75 * n.dot(light).max(0.0)) as f32 * (0.6 + 0.4 * g);
+        let lit = sh.lambert(rank, px as f32 + 0.5, py as f32 + 0.5, key_depth(k)) * (0.6 + 0.4 * g);
         [c[0] * lit, c[1] * lit, c[2] * lit]
     };
     let bg = style.background.map(|c| c as f32);
@@ -43,8 +34,7 @@ pub(super) fn resolve(r: &Renderer, cam: &Camera, mode: Mode, style: &Style, out
     let mut overflow = f.overflow.clone();
     overflow.sort_unstable_by(|a, b| (a.0, a.1).cmp(&(b.0, b.1)));
     let mut many: Vec<(u64, f32)> = Vec::new();
-    // Pixels with an opaque fragment and no partial one (shaded: of an orthographic sphere or
-    // a polygon), eight at a time.
+    // Pixels with an opaque fragment and no partial one, eight at a time.
     let palette = Palette { red: colors.iter().map(|c| c[0]).collect(), green: colors.iter().map(|c| c[1]).collect(), blue: colors.iter().map(|c| c[2]).collect(), z_near: zn as f32, span, near, far };
     // One pixel, whatever its fragments.
     let mut pixel = |i: usize, px: usize, py: usize| -> [u8; 4] {
@@ -110,8 +100,7 @@ pub(super) fn resolve(r: &Renderer, cam: &Camera, mode: Mode, style: &Style, out
             let (mut plain_lanes, mut busy) = (0u32, 0u32);
             for l in 0..TILE {
                 let (partial, opaque) = (slots[l] != 0, ranks[l] != NO_RANK);
-                let plain = opaque && shading.as_ref().is_none_or(|sh| sh.covers(ranks[l] as usize));
-                plain_lanes |= ((plain & !partial) as u32) << l;
+                plain_lanes |= ((opaque & !partial) as u32) << l;
                 busy |= ((partial | opaque) as u32) << l;
             }
             if busy == 0 {
@@ -159,16 +148,34 @@ pub(super) fn fill(out: &mut [u8], px: [u8; 4]) {
 }
 
 /// The shaded mode's tables, per rank (see `Shading`).
-fn shading(r: &Renderer, light: DVec3) -> Shading {
+fn shading(r: &Renderer, cam: &Camera, light: DVec3) -> Shading {
     let n = r.items.len();
-    let mut sh = Shading { cx: vec![0.0; n], cy: vec![0.0; n], inv_r: vec![0.0; n], flat: vec![-1.0; n], light: [light.x as f32, light.y as f32, light.z as f32] };
+    let camera = match cam.projection {
+        Projection::Perspective { fx, fy } => [fx as f32, fy as f32, cam.cx as f32, cam.cy as f32],
+        Projection::Orthographic { .. } => [1.0, 1.0, 0.0, 0.0],
+    };
+    let zeros = vec![0.0; n];
+    let mut sh = Shading {
+        cx: zeros.clone(),
+        cy: zeros.clone(),
+        inv_r: zeros.clone(),
+        centre: [zeros.clone(), zeros.clone(), zeros.clone()],
+        inv_radius: zeros,
+        flat: vec![-1.0; n],
+        light: [light.x as f32, light.y as f32, light.z as f32],
+        camera,
+    };
     for (k, (item, _)) in r.items.iter().enumerate() {
         match *item {
-            Item::Sphere { image } if r.images[image].is_orthographic() => {
+            Item::Sphere { image } => {
                 let img = &r.images[image];
-                (sh.cx[k], sh.cy[k], sh.inv_r[k]) = (img.center.x as f32, img.center.y as f32, img.l[0] as f32);
+                if img.is_orthographic() {
+                    (sh.cx[k], sh.cy[k], sh.inv_r[k]) = (img.center.x as f32, img.center.y as f32, img.l[0] as f32);
+                } else {
+                    (sh.centre[0][k], sh.centre[1][k], sh.centre[2][k]) = (img.c.x as f32, img.c.y as f32, img.c.z as f32);
+                    sh.inv_radius[k] = (1.0 / img.r) as f32;
+                }
             }
-            Item::Sphere { .. } => {}
             Item::Polygon { index } => sh.flat[k] = (0.25 + 0.75 * r.projected[index].normal.dot(light).max(0.0)) as f32,
         }
     }

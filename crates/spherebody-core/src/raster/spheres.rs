@@ -142,17 +142,20 @@ pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fi
                 continue;
             }
             wrote = true;
-            if fill == Fill::Constant {
-                let c = buf.at(t0, py) / TILE;
-                let chunk = &mut buf.chunks[c];
-                depth_test(simd, &mut chunk.depth, &mut chunk.rank, RowDepth::Constant(constant), rank, lane_bits(a - t0, b - t0), u32::MAX);
+            let z = if fill == Fill::Constant {
+                RowDepth::Constant(constant)
             } else {
+                // The ray–sphere depth of the whole tile row (eight independent lanes).
                 let v = py as f64 + 0.5;
-                for px in a..b {
-                    let i = buf.at(px, py);
-                    buf.opaque(i, img.depth(px as f64 + 0.5, v, false) as f32, rank);
+                let mut zs = [0.0f32; TILE];
+                for (l, z) in zs.iter_mut().enumerate() {
+                    *z = img.depth((t0 + l) as f64 + 0.5, v, false) as f32;
                 }
-            }
+                RowDepth::Lanes(zs)
+            };
+            let c = buf.at(t0, py) / TILE;
+            let chunk = &mut buf.chunks[c];
+            depth_test(simd, &mut chunk.depth, &mut chunk.rank, z, rank, lane_bits(a - t0, b - t0), u32::MAX);
         }
         wrote
     });
