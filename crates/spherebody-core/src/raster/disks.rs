@@ -3,13 +3,11 @@
 //! Pass 1, per sphere (nearest first): the half-width of the circle at every row boundary
 //! (one square root each) gives each row's touched range and its wholly covered pixels; the
 //! rows are then walked band by band (8 rows), skipping the tiles the sphere is wholly
-//! behind. Each tile row is one eight-lane depth test: covered pixels in front take the
-//! sphere, edge pixels in front become candidates. Pass 2, once every item's covered pixels
-//! are in: each candidate still in front gets its exact coverage, so that hidden edges cost
-//! no coverage at all.
+//! behind. One eight-lane call tests the sphere over a tile's rows: covered pixels in front
+//! take the sphere, edge pixels in front become candidates for pass 2 (`edges`).
 
-use super::buffer::{key, wins, Fragments, TILE};
-use super::coverage::CircleCoverage;
+use super::buffer::{Fragments, TILE};
+use super::edges::Candidates;
 use super::ellipse::SphereImage;
 use super::lanes::{tile_test, RowDepth, Simd, TileSpans};
 use super::spheres::{centre_span, tile_nearest, Fill, RowSpan};
@@ -20,17 +18,6 @@ pub(crate) struct DiskScratch {
     /// Half-widths at the row boundaries of the current sphere (negative: none).
     bounds: Vec<f64>,
     rows: Vec<RowSpan>,
-    /// Edge pixels in front at pass 1: (x, y, depth), and each sphere's range of them.
-    pub candidates: Vec<(u32, u32, f32)>,
-    ranges: Vec<(u32, u32)>,
-    cov: CircleCoverage,
-}
-
-impl DiskScratch {
-    pub fn clear(&mut self) {
-        self.candidates.clear();
-        self.ranges.clear();
-    }
 }
 
 /// Half-width of a circle of squared radius `rp2` at height `dv` from its centre (−1: none).
@@ -99,12 +86,9 @@ fn circle_rows(s: &mut DiskScratch, img: &SphereImage, (x0, x1, y0, y1): (usize,
 
 /// Pass 1 of an orthographic sphere; `slot` is its place in the drawing order.
 #[inline(always)]
-pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fill: Fill, simd: Simd, s: &mut DiskScratch, slot: usize) {
-    let start = s.candidates.len() as u32;
-    if s.ranges.len() <= slot {
-        s.ranges.resize(slot + 1, (start, start));
-    }
-    s.ranges[slot] = (start, start);
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fill: Fill, simd: Simd, s: &mut DiskScratch, edges: &mut Candidates, slot: usize) {
+    edges.begin(slot);
     let Some(bx @ (_, _, y0, y1)) = img.pixel_box(buf.width, buf.height) else {
         return;
     };
@@ -157,42 +141,9 @@ pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fi
                 while bits != 0 {
                     let l = bits.trailing_zeros() as usize;
                     bits &= bits - 1;
-                    s.candidates.push(((t0 + l) as u32, (ty * TILE + r) as u32, zs[r][l]));
+                    edges.push(slot, t0 + l, ty * TILE + r, zs[r][l]);
                 }
             }
-        }
-    }
-    s.ranges[slot] = (start, s.candidates.len() as u32);
-}
-
-/// Pass 2 of an orthographic anti-aliased sphere: the coverage of its edge candidates still
-/// in front.
-#[inline(always)]
-pub(crate) fn draw_edges(buf: &mut Fragments, img: &SphereImage, rank: u32, s: &mut DiskScratch, slot: usize) {
-    let (a, b) = s.ranges[slot];
-    if a == b {
-        return;
-    }
-    let Some(bx) = img.pixel_box(buf.width, buf.height) else {
-        return;
-    };
-    let mut prepared = false;
-    for k in a as usize..b as usize {
-        let (px, py, z) = s.candidates[k];
-        let (px, py) = (px as usize, py as usize);
-        let i = buf.at(px, py);
-        if !wins(z, rank, buf.depth(i), buf.rank(i)) {
-            continue;
-        }
-        if !prepared {
-            s.cov.prepare(img.center.x, img.center.y, 1.0 / img.l[0], bx);
-            prepared = true;
-        }
-        let c = s.cov.pixel(px, py);
-        if c >= 1.0 {
-            buf.opaque(i, z, rank);
-        } else if c > 0.0 {
-            buf.partial(i, key(z, rank), c as f32);
         }
     }
 }

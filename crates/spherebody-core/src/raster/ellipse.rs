@@ -149,6 +149,14 @@ impl SphereImage {
         }
     }
 
+    /// The ray–sphere depth's constants (perspective only).
+    pub fn ray_sphere(&self) -> Option<super::lanes::RaySphere> {
+        match self.proj {
+            Proj::Persp { fx, fy, cx, cy, k } => Some(super::lanes::RaySphere { fx, fy, cx, cy, c: [self.c.x, self.c.y, self.c.z], k }),
+            Proj::Ortho { .. } => None,
+        }
+    }
+
     /// Signed distance in pixels from (u, v) to the outline (exact for circles, first order
     /// for ellipses).
     pub fn outline_distance(&self, u: f64, v: f64) -> f64 {

@@ -42,6 +42,42 @@ pub(crate) enum RowDepth {
     Lanes([f32; TILE]),
 }
 
+/// A sphere in perspective for the ray–sphere depth: camera fx, fy, cx, cy, the centre in the
+/// camera frame and k = |c|² − r². Along the ray D = ((u − cx)/fx, (v − cy)/fy, 1) the
+/// visible surface is at depth (D·c − √((D·c)² − |D|² k)) / |D|².
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct RaySphere {
+    pub fx: f64,
+    pub fy: f64,
+    pub cx: f64,
+    pub cy: f64,
+    pub c: [f64; 3],
+    pub k: f64,
+}
+
+impl RaySphere {
+    #[inline(always)]
+    fn depth(&self, u: f64, v: f64) -> f64 {
+        let (dx, dy) = ((u - self.cx) / self.fx, (v - self.cy) / self.fy);
+        let b = dx * self.c[0] + dy * self.c[1] + self.c[2];
+        let dd = dx * dx + dy * dy + 1.0;
+        (b - (b * b - dd * self.k).max(0.0).sqrt()) / dd
+    }
+}
+
+/// The ray–sphere depths of the eight pixels of row `py` from column `px0`.
+#[inline(always)]
+pub(crate) fn ray_depths(simd: Simd, s: &RaySphere, px0: usize, py: usize) -> [f32; TILE] {
+    #[cfg(target_arch = "x86_64")]
+    if simd.avx2 {
+        // SAFETY: the CPU has AVX2 (`Simd::detect`).
+        return unsafe { avx2::ray_depths(s, px0, py) };
+    }
+    let _ = simd;
+    let v = py as f64 + 0.5;
+    std::array::from_fn(|l| s.depth((px0 + l) as f64 + 0.5, v) as f32)
+}
+
 /// The lanes [a, b) as bits.
 #[inline(always)]
 pub(crate) fn lane_bits(a: usize, b: usize) -> u32 {
@@ -257,8 +293,27 @@ pub(crate) fn plain_pixels(simd: Simd, p: &Palette, depth: &[f32; TILE], ranks: 
 
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{Chunk, Palette, RowDepth, Shading, TileSpans};
+    use super::{Chunk, Palette, RaySphere, RowDepth, Shading, TileSpans};
     use std::arch::x86_64::*;
+
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn ray_depths(s: &RaySphere, px0: usize, py: usize) -> [f32; 8] {
+        let dy = (py as f64 + 0.5 - s.cy) / s.fy;
+        let (dy_c, dy2) = (_mm256_set1_pd(dy * s.c[1]), _mm256_set1_pd(dy * dy));
+        let half = |first: f64| {
+            let u = _mm256_add_pd(_mm256_set1_pd(first), _mm256_setr_pd(0.5, 1.5, 2.5, 3.5));
+            let dx = _mm256_div_pd(_mm256_sub_pd(u, _mm256_set1_pd(s.cx)), _mm256_set1_pd(s.fx));
+            let b = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, _mm256_set1_pd(s.c[0])), dy_c), _mm256_set1_pd(s.c[2]));
+            let dd = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), dy2), _mm256_set1_pd(1.0));
+            let h = _mm256_sqrt_pd(_mm256_max_pd(_mm256_sub_pd(_mm256_mul_pd(b, b), _mm256_mul_pd(dd, _mm256_set1_pd(s.k))), _mm256_setzero_pd()));
+            _mm256_cvtpd_ps(_mm256_div_pd(_mm256_sub_pd(b, h), dd))
+        };
+        let mut z = [0.0f32; 8];
+        _mm_storeu_ps(z.as_mut_ptr(), half(px0 as f64));
+        _mm_storeu_ps(z.as_mut_ptr().add(4), half(px0 as f64 + 4.0));
+        z
+    }
 
     #[inline]
     #[target_feature(enable = "avx2")]

@@ -9,6 +9,7 @@ mod buffer;
 pub mod camera;
 pub mod coverage;
 mod disks;
+mod edges;
 mod ellipse;
 mod lanes;
 mod lines;
@@ -114,6 +115,7 @@ pub struct Renderer {
     lines: LineBuffer,
     sphere_scratch: SphereScratch,
     disk_scratch: disks::DiskScratch,
+    candidates: edges::Candidates,
     poly: PolygonScratch,
     images: Vec<SphereImage>,
     /// Input index of each image.
@@ -300,15 +302,14 @@ impl Renderer {
         // covered pixels of every item before any anti-aliased edge, so that hidden edges
         // fail the depth test before their coverage is computed (the image does not depend on
         // the order).
-        self.sphere_scratch.clear();
-        self.disk_scratch.clear();
+        self.candidates.clear();
         let simd = self.simd;
         for (slot, &i) in self.near_first.iter().enumerate() {
             let (img, rank) = (&self.images[i as usize], self.image_rank[i as usize]);
             if img.is_orthographic() {
-                disks::draw_covered(&mut self.frags, img, rank, fill, simd, &mut self.disk_scratch, slot);
+                disks::draw_covered(&mut self.frags, img, rank, fill, simd, &mut self.disk_scratch, &mut self.candidates, slot);
             } else {
-                spheres::draw_covered(&mut self.frags, img, rank, fill, simd, &mut self.sphere_scratch, slot);
+                spheres::draw_covered(&mut self.frags, img, rank, fill, simd, &mut self.sphere_scratch, &mut self.candidates, slot);
             }
         }
         for (p, &rank) in self.projected.iter().zip(&self.polygon_rank) {
@@ -316,12 +317,7 @@ impl Renderer {
         }
         if fill == Fill::Antialiased {
             for (slot, &i) in self.near_first.iter().enumerate() {
-                let (img, rank) = (&self.images[i as usize], self.image_rank[i as usize]);
-                if img.is_orthographic() {
-                    disks::draw_edges(&mut self.frags, img, rank, &mut self.disk_scratch, slot);
-                } else {
-                    spheres::draw_edges(&mut self.frags, img, rank, &mut self.sphere_scratch, slot);
-                }
+                edges::draw(&mut self.frags, &self.images[i as usize], self.image_rank[i as usize], &mut self.candidates, slot);
             }
         }
         resolve::resolve(self, cam, mode, style, out);

@@ -6,14 +6,15 @@
 //! (the seed) or the exact surface depth along the pixel's ray.
 //!
 //! Each sphere's row spans are found once; the image is then walked tile by tile (8 × 8),
-//! skipping tiles whose opaque depths are all nearer than the sphere's front. Pass 1 draws
-//! the covered pixels of every sphere, pass 2 their edge pixels, so that hidden edges fail the
-//! depth test before any coverage is computed.
+//! skipping tiles whose opaque depths are all nearer than the sphere's front, and each tile
+//! row is one eight-lane depth test: covered pixels in front take the sphere, edge pixels in
+//! front become candidates for pass 2 (`edges`).
 
-use super::buffer::{key, wins, Fragments, TILE};
+use super::buffer::{Fragments, TILE};
 use super::coverage::disk_polygon_area;
+use super::edges::Candidates;
 use super::ellipse::SphereImage;
-use super::lanes::{depth_test, lane_bits, RowDepth, Simd};
+use super::lanes::{depth_test, lane_bits, ray_depths, RowDepth, Simd};
 use glam::DVec2;
 
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
@@ -34,19 +35,10 @@ pub(super) struct RowSpan {
     pub fb: usize,
 }
 
-/// Per-sphere scratch, reused across spheres and frames.
+/// Per-sphere scratch, reused across spheres and frames: the current sphere's row spans.
 #[derive(Default)]
 pub(crate) struct SphereScratch {
-    /// Every sphere's row spans, and where each sphere's start (with its first row).
     rows: Vec<RowSpan>,
-    starts: Vec<(usize, usize)>,
-}
-
-impl SphereScratch {
-    pub fn clear(&mut self) {
-        self.rows.clear();
-        self.starts.clear();
-    }
 }
 
 /// Pixel index range [a, b) of centres px + ½ within [l, r], clipped to [x0, x1).
@@ -115,71 +107,41 @@ pub(super) fn tile_nearest(img: &SphereImage, fill: Fill, tx: usize, ty: usize) 
     (h2 > 0.0).then(|| img.c.z - h2.sqrt() * (img.r * img.l[0]) - margin)
 }
 
-/// Pass 1 of a sphere: its row spans (kept in the scratch under `slot` for pass 2) and the
-/// pixels it covers wholly (all of them without anti-aliasing).
+/// Pass 1 of a sphere in perspective: the pixels it covers wholly (all of them without
+/// anti-aliasing); with anti-aliasing, its edge pixels in front become candidates for pass 2
+/// (`edges`). `slot` is its place in the drawing order.
 #[inline(always)]
-pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fill: Fill, simd: Simd, s: &mut SphereScratch, slot: usize) {
-    if s.starts.len() <= slot {
-        s.starts.resize(slot + 1, (0, 0));
-    }
-    let Some((x0, x1, y0, y1)) = img.pixel_box(buf.width, buf.height) else {
-        s.starts[slot] = (s.rows.len(), s.rows.len());
-        return;
-    };
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fill: Fill, simd: Simd, s: &mut SphereScratch, edges: &mut Candidates, slot: usize) {
+    edges.begin(slot);
+    let Some((x0, x1, y0, y1)) = img.pixel_box(buf.width, buf.height) else { return };
     let aa = fill == Fill::Antialiased;
-    let at = s.rows.len();
+    s.rows.clear();
     s.rows.extend((y0..y1).map(|py| row_span(img, py, x0, x1, aa)));
-    s.starts[slot] = (at, y0);
-    let rows = &s.rows[at..];
+    let rows = &s.rows;
     let constant = img.depth(0.0, 0.0, true) as f32;
-    walk(buf, img, fill, rows, y0, true, |buf, tx, ty| {
-        let (t0, t1) = (tx * TILE, tx * TILE + TILE);
+    let Some(ray) = img.ray_sphere() else { return };
+    walk(buf, img, fill, rows, y0, |buf, tx, ty| {
+        let t0 = tx * TILE;
         let mut wrote = false;
         for py in (ty * TILE).max(y0)..(ty * TILE + TILE).min(y0 + rows.len()) {
             let sp = rows[py - y0];
-            let (a, b) = (sp.fa.max(t0), sp.fb.min(t1));
-            if a >= b {
+            let clip = |a: usize, b: usize| lane_bits(a.clamp(t0, t0 + TILE) - t0, b.clamp(t0, t0 + TILE) - t0);
+            let covered = clip(sp.fa, sp.fb);
+            let edge = if aa { clip(sp.ca, sp.fa) | clip(sp.fb.max(sp.ca), sp.cb) } else { 0 };
+            if covered | edge == 0 {
                 continue;
             }
-            wrote = true;
-            let z = if fill == Fill::Constant {
-                RowDepth::Constant(constant)
-            } else {
-                // The ray–sphere depth of the whole tile row (eight independent lanes).
-                let v = py as f64 + 0.5;
-                let mut zs = [0.0f32; TILE];
-                for (l, z) in zs.iter_mut().enumerate() {
-                    *z = img.depth((t0 + l) as f64 + 0.5, v, false) as f32;
-                }
-                RowDepth::Lanes(zs)
-            };
+            let z = if fill == Fill::Constant { RowDepth::Constant(constant) } else { RowDepth::Lanes(ray_depths(simd, &ray, t0, py)) };
             let c = buf.at(t0, py) / TILE;
             let chunk = &mut buf.chunks[c];
-            depth_test(simd, &mut chunk.depth, &mut chunk.rank, z, rank, lane_bits(a - t0, b - t0), u32::MAX);
-        }
-        wrote
-    });
-}
-
-/// Pass 2 of an anti-aliased sphere, once every sphere's covered pixels are in: its edge
-/// pixels, so that most hidden edges fail the depth test before any coverage is computed.
-#[inline(always)]
-pub(crate) fn draw_edges(buf: &mut Fragments, img: &SphereImage, rank: u32, s: &mut SphereScratch, slot: usize) {
-    let Some(bx) = img.pixel_box(buf.width, buf.height) else {
-        return;
-    };
-    let (at, y0) = s.starts[slot];
-    let rows = &s.rows[at..at + (bx.3 - bx.2)];
-    walk(buf, img, Fill::Antialiased, rows, y0, false, |buf, tx, ty| {
-        let (t0, t1) = (tx * TILE, tx * TILE + TILE);
-        let mut wrote = false;
-        for py in (ty * TILE).max(y0)..(ty * TILE + TILE).min(y0 + rows.len()) {
-            let sp = rows[py - y0];
-            let left = sp.ca.max(t0)..sp.fa.min(t1);
-            let right = sp.fb.max(sp.ca).max(t0)..sp.cb.min(t1);
-            for px in left.chain(right) {
-                let z = img.depth(px as f64 + 0.5, py as f64 + 0.5, false) as f32;
-                wrote |= edge(buf, img, rank, px, py, z);
+            let (won, zs) = depth_test(simd, &mut chunk.depth, &mut chunk.rank, z, rank, covered | edge, covered);
+            wrote |= won & covered != 0;
+            let mut front = won & edge;
+            while front != 0 {
+                let l = front.trailing_zeros() as usize;
+                front &= front - 1;
+                edges.push(slot, t0 + l, py, zs[l]);
             }
         }
         wrote
@@ -189,7 +151,7 @@ pub(crate) fn draw_edges(buf: &mut Fragments, img: &SphereImage, rank: u32, s: &
 /// Walks the tiles a sphere's rows reach, skipping those it is wholly behind; `tile` draws
 /// one and says whether it changed an opaque fragment (the tile's bound is then renewed).
 #[inline(always)]
-fn walk(buf: &mut Fragments, img: &SphereImage, fill: Fill, rows: &[RowSpan], y0: usize, touch: bool, mut tile: impl FnMut(&mut Fragments, usize, usize) -> bool) {
+fn walk(buf: &mut Fragments, img: &SphereImage, fill: Fill, rows: &[RowSpan], y0: usize, mut tile: impl FnMut(&mut Fragments, usize, usize) -> bool) {
     let y1 = y0 + rows.len();
     if y1 == y0 {
         return;
@@ -200,9 +162,7 @@ fn walk(buf: &mut Fragments, img: &SphereImage, fill: Fill, rows: &[RowSpan], y0
         for py in ra..rb {
             let sp = rows[py - y0];
             if sp.ca < sp.cb {
-                if touch {
-                    buf.touch(py, sp.ca, sp.cb);
-                }
+                buf.touch(py, sp.ca, sp.cb);
                 (lo, hi) = (lo.min(sp.ca), hi.max(sp.cb));
             }
         }
@@ -219,25 +179,6 @@ fn walk(buf: &mut Fragments, img: &SphereImage, fill: Fill, rows: &[RowSpan], y0
             }
         }
     }
-}
-
-/// An anti-aliased edge pixel at depth `z`: depth first (an edge behind an opaque fragment
-/// costs no coverage), then its exact covered area. True when it became the opaque fragment.
-#[inline(always)]
-fn edge(buf: &mut Fragments, img: &SphereImage, rank: u32, px: usize, py: usize, z: f32) -> bool {
-    let i = buf.at(px, py);
-    if !wins(z, rank, buf.depth(i), buf.rank(i)) {
-        return false;
-    }
-    let c = ellipse_pixel_area(img, px, py);
-    if c >= 1.0 {
-        buf.opaque(i, z, rank);
-        return true;
-    }
-    if c > 0.0 {
-        buf.partial(i, key(z, rank), c as f32);
-    }
-    false
 }
 
 /// Exact area of pixel (px, py) inside an image ellipse: the square mapped by Lᵀ to the frame
