@@ -1,8 +1,9 @@
-//! The per-pixel inner loops, eight pixels at a time: the depth test of a tile row, or of a
+//! The per-pixel inner loops, eight pixels at a time: the depth test of a tile row or of a
 //! whole tile's rows (keep the nearer of each pixel's opaque fragment and a sphere's depth
-//! there), and the colour of plain pixels (one opaque fragment, no partial one). Each has a portable form and an AVX2
-//! form doing the same IEEE operations in the same order (no fused multiply–add), so both
-//! draw the same bytes; `Simd::detect` picks the AVX2 form where the CPU has it.
+//! there), the ray–sphere depths of a tile row in perspective, and the colour of plain pixels
+//! (one opaque fragment, no partial one; depth-cued, or shaded). Each has a portable form and
+//! an AVX2 form doing the same IEEE operations in the same order (no fused multiply–add), so
+//! both draw the same bytes; `Simd::detect` picks the AVX2 form where the CPU has it.
 
 use super::buffer::{Chunk, TILE};
 
@@ -26,9 +27,9 @@ impl Simd {
     }
 }
 
-/// A sphere's depth over one tile row: constant, or the orthographic
+/// A sphere's depth over one tile row: constant, the orthographic
 /// z = c_z − √(base − (u₀ + lane)²) · inv (u₀ the first lane's offset from the centre in
-/// pixels, base = R² − Δv² in pixels², inv the metres per pixel).
+/// pixels, base = R² − Δv² in pixels², inv the metres per pixel), or given per lane.
 #[derive(Clone, Copy, Debug)]
 pub(crate) enum RowDepth {
     Constant(f32),
