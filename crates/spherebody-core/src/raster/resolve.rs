@@ -45,6 +45,16 @@ pub(super) fn resolve(r: &Renderer, cam: &Camera, mode: Mode, style: &Style, out
             return bg_px;
         }
         let color = if opaque == EMPTY { bg } else { shade(opaque, px, py) };
+        if let Some(p) = kept.filter(|p| p.count == 1) {
+            // One partial fragment (most edge pixels): the general rule below, written out.
+            let (k, a) = (p.keys[0], p.cover[0]);
+            if k >= opaque {
+                return quantize(color);
+            }
+            let c = shade(k, px, py);
+            let t = 1.0 - a;
+            return quantize([a * c[0] + t * color[0], a * c[1] + t * color[1], a * c[2] + t * color[2]]);
+        }
         many.clear();
         if let Some(p) = kept {
             many.extend(p.keys.iter().zip(&p.cover).take(n.min(PARTIALS)).map(|(&k, &c)| (k, c)));
