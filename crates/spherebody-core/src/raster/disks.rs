@@ -2,15 +2,15 @@
 //!
 //! Pass 1, per sphere (nearest first): the half-width of the circle at every row boundary
 //! (one square root each) gives each row's touched range and its wholly covered pixels; the
-//! rows are then walked band by band (8 rows), skipping the tiles the sphere is wholly
+//! rows are then walked tile by tile (`spheres::walk`), skipping the tiles the sphere is wholly
 //! behind. One eight-lane call tests the sphere over a tile's rows: covered pixels in front
 //! take the sphere, edge pixels in front become candidates for pass 2 (`edges`).
 
 use super::buffer::{Fragments, TILE};
 use super::edges::Candidates;
 use super::ellipse::SphereImage;
-use super::lanes::{tile_test, RowDepth, Simd, TileSpans};
-use super::spheres::{centre_span, tile_nearest, Fill, RowSpan};
+use super::lanes::{tile_test, Simd, TileDepth, TileSpans};
+use super::spheres::{centre_span, walk, Fill, RowSpan};
 
 /// Scratch of the orthographic path, reused across spheres and frames.
 #[derive(Default)]
@@ -89,7 +89,7 @@ fn circle_rows(s: &mut DiskScratch, img: &SphereImage, (x0, x1, y0, y1): (usize,
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fill: Fill, simd: Simd, s: &mut DiskScratch, edges: &mut Candidates, slot: usize) {
     edges.begin(slot);
-    let Some(bx @ (_, _, y0, y1)) = img.pixel_box(buf.width, buf.height) else {
+    let Some(bx @ (_, _, y0, _)) = img.pixel_box(buf.width, buf.height) else {
         return;
     };
     let aa = fill == Fill::Antialiased;
@@ -97,53 +97,30 @@ pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fi
     let (cx, cy, rp) = (img.center.x, img.center.y, 1.0 / img.l[0]);
     let (rp2, cz, inv) = (rp * rp, img.c.z as f32, (img.r * img.l[0]) as f32);
     let constant = img.depth(0.0, 0.0, true) as f32;
-    for ty in y0 / TILE..=(y1 - 1) / TILE {
-        let (ra, rb) = ((ty * TILE).max(y0), (ty * TILE + TILE).min(y1));
-        let (mut lo, mut hi) = (usize::MAX, 0);
-        for py in ra..rb {
-            let sp = s.rows[py - y0];
-            if sp.ca < sp.cb {
-                buf.touch(py, sp.ca, sp.cb);
-                (lo, hi) = (lo.min(sp.ca), hi.max(sp.cb));
-            }
-        }
-        if lo >= hi {
-            continue;
-        }
-        // Per row of the band: the orthographic depth's R² − Δv².
+    let rows = &s.rows;
+    walk(buf, img, fill, rows, y0, |buf, tx, ty| {
+        let t0 = tx * TILE;
+        let rel = |x: usize| (x as i64 - t0 as i64).clamp(-1, TILE as i64 + 1) as i32;
         let (mut spans, mut zs) = (TileSpans::default(), [[0.0f32; TILE]; TILE]);
-        for py in ra..rb {
+        for r in 0..TILE {
+            let py = ty * TILE + r;
+            let Some(&sp) = py.checked_sub(y0).and_then(|k| rows.get(k)) else { continue };
+            (spans.ca[r], spans.cb[r], spans.fa[r], spans.fb[r]) = (rel(sp.ca), rel(sp.cb), rel(sp.fa), rel(sp.fb.max(sp.fa)));
+            // The orthographic depth's R² − Δv² on this row.
             let dv = (py as f64 + 0.5 - cy) as f32;
-            spans.base[py % TILE] = rp2 as f32 - dv * dv;
+            spans.base[r] = rp2 as f32 - dv * dv;
         }
-        // Tile by tile (a tile's rows are one block of memory), skipping those it is behind.
-        for tx in lo / TILE..(hi - 1) / TILE + 1 {
-            match tile_nearest(img, fill, tx, ty) {
-                Some(z) if z <= buf.tile_max[ty * buf.tiles_x + tx] as f64 => {}
-                _ => continue,
-            }
-            let t0 = tx * TILE;
-            let rel = |x: usize| (x as i64 - t0 as i64).clamp(-1, TILE as i64 + 1) as i32;
-            for r in 0..TILE {
-                let py = ty * TILE + r;
-                let sp = if (ra..rb).contains(&py) { s.rows[py - y0] } else { RowSpan::default() };
-                let (fa, fb) = if aa { (sp.fa, sp.fb) } else { (sp.ca, sp.cb) };
-                (spans.ca[r], spans.cb[r], spans.fa[r], spans.fb[r]) = (rel(sp.ca), rel(sp.cb), rel(fa), rel(fb.max(fa)));
-            }
-            let z = if fill == Fill::Constant { RowDepth::Constant(constant) } else { RowDepth::Ortho { u0: (t0 as f64 + 0.5 - cx) as f32, base: 0.0, cz, inv } };
-            let first = buf.at(t0, ty * TILE) / TILE;
-            let (took, front) = tile_test(simd, &mut buf.chunks[first..first + TILE], &spans, z, rank, aa, &mut zs);
-            if took {
-                buf.update_tile(tx, ty);
-            }
-            for (r, &bits) in front.iter().enumerate() {
-                let mut bits = bits as u32;
-                while bits != 0 {
-                    let l = bits.trailing_zeros() as usize;
-                    bits &= bits - 1;
-                    edges.push(slot, t0 + l, ty * TILE + r, zs[r][l]);
-                }
+        let z = if fill == Fill::Constant { TileDepth::Constant(constant) } else { TileDepth::Ortho { u0: (t0 as f64 + 0.5 - cx) as f32, cz, inv } };
+        let first = buf.at(t0, ty * TILE) / TILE;
+        let (took, front) = tile_test(simd, &mut buf.chunks[first..first + TILE], &spans, z, rank, aa, &mut zs);
+        for (r, &bits) in front.iter().enumerate() {
+            let mut bits = bits as u32;
+            while bits != 0 {
+                let l = bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                edges.push(slot, t0 + l, ty * TILE + r, zs[r][l]);
             }
         }
-    }
+        took
+    });
 }

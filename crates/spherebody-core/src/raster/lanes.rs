@@ -14,9 +14,11 @@ pub(crate) struct Simd {
 }
 
 impl Simd {
+    /// AVX2 where the CPU has it (with FMA, which the AVX2 build of the solid modes is
+    /// compiled for; the loops themselves never fuse).
     pub fn detect() -> Simd {
         #[cfg(target_arch = "x86_64")]
-        return Simd { avx2: std::is_x86_feature_detected!("avx2") };
+        return Simd { avx2: std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") };
         #[cfg(not(target_arch = "x86_64"))]
         Simd { avx2: false }
     }
@@ -25,22 +27,19 @@ impl Simd {
     pub fn portable() -> Simd {
         Simd { avx2: false }
     }
+
+    pub fn avx2(self) -> bool {
+        self.avx2
+    }
 }
 
-/// A sphere's depth over one tile row: constant, the orthographic
+/// A sphere's depth over one tile: constant, or the orthographic
 /// z = c_z − √(base − (u₀ + lane)²) · inv (u₀ the first lane's offset from the centre in
-/// pixels, base = R² − Δv² in pixels², inv the metres per pixel), or given per lane.
+/// pixels, base = R² − Δv² in pixels², per row in `TileSpans`, inv the metres per pixel).
 #[derive(Clone, Copy, Debug)]
-pub(crate) enum RowDepth {
+pub(crate) enum TileDepth {
     Constant(f32),
-    Ortho {
-        u0: f32,
-        base: f32,
-        cz: f32,
-        inv: f32,
-    },
-    /// Computed already (perspective).
-    Lanes([f32; TILE]),
+    Ortho { u0: f32, cz: f32, inv: f32 },
 }
 
 /// A sphere in perspective for the ray–sphere depth: camera fx, fy, cx, cy, the centre in the
@@ -89,34 +88,32 @@ pub(crate) fn lane_bits(a: usize, b: usize) -> u32 {
     }
 }
 
-/// The sphere's depth in each lane of the tile row.
+/// The sphere's depth in lane `l` of a tile row whose R² − Δv² is `base`.
 #[inline(always)]
-fn row_z(z: RowDepth, l: usize) -> f32 {
+fn tile_z(z: TileDepth, base: f32, l: usize) -> f32 {
     match z {
-        RowDepth::Constant(z) => z,
-        RowDepth::Lanes(z) => z[l],
-        RowDepth::Ortho { u0, base, cz, inv } => {
+        TileDepth::Constant(z) => z,
+        TileDepth::Ortho { u0, cz, inv } => {
             let du = u0 + l as f32;
             cz - (base - du * du).max(0.0).sqrt() * inv
         }
     }
 }
 
-/// The lanes (bits of `lanes`) of one tile row where the sphere is in front of the opaque
-/// fragment (nearer depth, then the lower rank); those of them also in `write` take it.
-/// Returns those lanes and the sphere's depth in every lane.
+/// The lanes (bits of `lanes`) of one tile row where the sphere, at depth `z` per lane, is in
+/// front of the opaque fragment (nearer depth, then the lower rank); those of them also in
+/// `write` take it. Returns those lanes.
 #[inline(always)]
-pub(crate) fn depth_test(simd: Simd, depth: &mut [f32; TILE], ranks: &mut [u32; TILE], z: RowDepth, rank: u32, lanes: u32, write: u32) -> (u32, [f32; TILE]) {
+pub(crate) fn depth_test(simd: Simd, depth: &mut [f32; TILE], ranks: &mut [u32; TILE], z: &[f32; TILE], rank: u32, lanes: u32, write: u32) -> u32 {
     #[cfg(target_arch = "x86_64")]
     if simd.avx2 {
         // SAFETY: the CPU has AVX2 (`Simd::detect`); the arrays are TILE = 8 lanes.
         return unsafe { avx2::depth_test(depth, ranks, z, rank, lanes, write) };
     }
     let _ = simd;
-    let (mut won, mut zs) = (0, [0.0; TILE]);
+    let mut won = 0;
     for l in 0..TILE {
-        let z = row_z(z, l);
-        zs[l] = z;
+        let z = z[l];
         if lanes & (1 << l) != 0 && (z < depth[l] || (z == depth[l] && rank < ranks[l])) {
             won |= 1 << l;
             if write & (1 << l) != 0 {
@@ -125,7 +122,7 @@ pub(crate) fn depth_test(simd: Simd, depth: &mut [f32; TILE], ranks: &mut [u32; 
             }
         }
     }
-    (won, zs)
+    won
 }
 
 /// One sphere over the rows of one tile: per row, the lanes [ca, cb) it touches and [fa, fb)
@@ -140,24 +137,12 @@ pub(crate) struct TileSpans {
     pub base: [f32; TILE],
 }
 
-impl TileSpans {
-    /// The sphere's depth over row `r` (for its edge pixels, exactly as the test computes it).
-    #[inline(always)]
-    pub fn row(&self, z: RowDepth, r: usize) -> RowDepth {
-        match z {
-            RowDepth::Ortho { u0, cz, inv, .. } => RowDepth::Ortho { u0, base: self.base[r], cz, inv },
-            constant => constant,
-        }
-    }
-}
-
 /// The depth test of a sphere over the rows of one tile (`chunks`, one per row): covered
 /// pixels in front take the sphere; with `edges`, returns per row the bits of the edge pixels
-/// (touched, not covered) in front, with the sphere's depth in `zs` for those rows. `z`
-/// gives u₀, c_z and inv (its `base` is per row). Returns whether a pixel took the sphere,
-/// and those bits.
+/// (touched, not covered) in front, with the sphere's depth in `zs` for those rows. Returns
+/// whether a pixel took the sphere, and those bits.
 #[inline(always)]
-pub(crate) fn tile_test(simd: Simd, chunks: &mut [Chunk], spans: &TileSpans, z: RowDepth, rank: u32, edges: bool, zs: &mut [[f32; TILE]; TILE]) -> (bool, [u8; TILE]) {
+pub(crate) fn tile_test(simd: Simd, chunks: &mut [Chunk], spans: &TileSpans, z: TileDepth, rank: u32, edges: bool, zs: &mut [[f32; TILE]; TILE]) -> (bool, [u8; TILE]) {
     #[cfg(target_arch = "x86_64")]
     if simd.avx2 {
         // SAFETY: the CPU has AVX2 (`Simd::detect`).
@@ -169,9 +154,8 @@ pub(crate) fn tile_test(simd: Simd, chunks: &mut [Chunk], spans: &TileSpans, z: 
         if spans.ca[r] >= spans.cb[r] {
             continue;
         }
-        let row = spans.row(z, r);
         for l in 0..TILE {
-            let z = row_z(row, l);
+            let z = tile_z(z, spans.base[r], l);
             let li = l as i32;
             let covered = li >= spans.fa[r] && li < spans.fb[r];
             let touched = li >= spans.ca[r] && li < spans.cb[r];
@@ -294,7 +278,7 @@ pub(crate) fn plain_pixels(simd: Simd, p: &Palette, depth: &[f32; TILE], ranks: 
 
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{Chunk, Palette, RaySphere, RowDepth, Shading, TileSpans};
+    use super::{Chunk, Palette, RaySphere, Shading, TileDepth, TileSpans};
     use std::arch::x86_64::*;
 
     #[inline]
@@ -318,17 +302,9 @@ mod avx2 {
 
     #[inline]
     #[target_feature(enable = "avx2")]
-    pub(super) unsafe fn depth_test(depth: &mut [f32; 8], ranks: &mut [u32; 8], z: RowDepth, rank: u32, lanes: u32, write: u32) -> (u32, [f32; 8]) {
+    pub(super) unsafe fn depth_test(depth: &mut [f32; 8], ranks: &mut [u32; 8], z: &[f32; 8], rank: u32, lanes: u32, write: u32) -> u32 {
         let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-        let z = match z {
-            RowDepth::Constant(z) => _mm256_set1_ps(z),
-            RowDepth::Lanes(z) => _mm256_loadu_ps(z.as_ptr()),
-            RowDepth::Ortho { u0, base, cz, inv } => {
-                let du = _mm256_add_ps(_mm256_set1_ps(u0), _mm256_cvtepi32_ps(lane));
-                let h2 = _mm256_max_ps(_mm256_sub_ps(_mm256_set1_ps(base), _mm256_mul_ps(du, du)), _mm256_setzero_ps());
-                _mm256_sub_ps(_mm256_set1_ps(cz), _mm256_mul_ps(_mm256_sqrt_ps(h2), _mm256_set1_ps(inv)))
-            }
-        };
+        let z = _mm256_loadu_ps(z.as_ptr());
         let d = _mm256_loadu_ps(depth.as_ptr());
         let r = _mm256_loadu_si256(ranks.as_ptr() as *const __m256i);
         // Unsigned rank < r: both with the sign bit flipped, then a signed comparison.
@@ -344,22 +320,19 @@ mod avx2 {
             _mm256_storeu_ps(depth.as_mut_ptr(), _mm256_blendv_ps(d, z, _mm256_castsi256_ps(take)));
             _mm256_storeu_si256(ranks.as_mut_ptr() as *mut __m256i, _mm256_blendv_epi8(r, _mm256_set1_epi32(rank as i32), take));
         }
-        let mut zs = [0.0f32; 8];
-        _mm256_storeu_ps(zs.as_mut_ptr(), z);
-        (_mm256_movemask_ps(_mm256_castsi256_ps(win)) as u32, zs)
+        _mm256_movemask_ps(_mm256_castsi256_ps(win)) as u32
     }
 
     #[inline]
     #[target_feature(enable = "avx2")]
-    pub(super) unsafe fn tile_test(chunks: &mut [Chunk], spans: &TileSpans, z: RowDepth, rank: u32, edges: bool, zs: &mut [[f32; 8]; 8]) -> (bool, [u8; 8]) {
+    pub(super) unsafe fn tile_test(chunks: &mut [Chunk], spans: &TileSpans, z: TileDepth, rank: u32, edges: bool, zs: &mut [[f32; 8]; 8]) -> (bool, [u8; 8]) {
         let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
         let flip = _mm256_set1_epi32(i32::MIN);
         let rank_flipped = _mm256_set1_epi32((rank ^ 0x8000_0000) as i32);
         let ranks = _mm256_set1_epi32(rank as i32);
         let (constant, du2, cz, inv) = match z {
-            RowDepth::Constant(z) => (Some(_mm256_set1_ps(z)), _mm256_setzero_ps(), 0.0, 0.0),
-            RowDepth::Lanes(z) => (Some(_mm256_loadu_ps(z.as_ptr())), _mm256_setzero_ps(), 0.0, 0.0),
-            RowDepth::Ortho { u0, cz, inv, .. } => {
+            TileDepth::Constant(z) => (Some(_mm256_set1_ps(z)), _mm256_setzero_ps(), 0.0, 0.0),
+            TileDepth::Ortho { u0, cz, inv } => {
                 let du = _mm256_add_ps(_mm256_set1_ps(u0), _mm256_cvtepi32_ps(lane));
                 (None, _mm256_mul_ps(du, du), cz, inv)
             }

@@ -83,6 +83,14 @@ pub struct Style {
     pub highlight: Vec<(usize, [f64; 3])>,
 }
 
+impl Style {
+    /// The background as an RGBA8 pixel.
+    fn background_px(&self) -> [u8; 4] {
+        let [r, g, b] = self.background.map(to_u8);
+        [r, g, b, 255]
+    }
+}
+
 impl Default for Style {
     fn default() -> Self {
         Style { background: [0.0; 3], near_far: [1.0, 0.35], body_color: None, polygon_color: [0.62, 0.6, 0.56], highlight: Vec::new() }
@@ -271,7 +279,7 @@ impl Renderer {
         }
         self.prepare(cam, scene, style)?;
         if mode.is_line_drawing() {
-            resolve::fill(out, [to_u8(style.background[0]), to_u8(style.background[1]), to_u8(style.background[2]), 255]);
+            resolve::fill(out, style.background_px());
             self.draw_lines(cam, scene, mode, style);
             let colors: Vec<[f64; 3]> = self.items.iter().map(|i| i.1).collect();
             self.lines.resolve(style.background, |rank| colors[rank as usize], out);
@@ -280,8 +288,8 @@ impl Renderer {
         self.frags.reset(cam.width, cam.height);
         self.simd = if self.portable { lanes::Simd::portable() } else { lanes::Simd::detect() };
         #[cfg(target_arch = "x86_64")]
-        if !self.portable && std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
-            // SAFETY: the CPU has the features the function is compiled for.
+        if self.simd.avx2() {
+            // SAFETY: the CPU has the features the function is compiled for (`Simd::detect`).
             unsafe { self.draw_solid_avx2(cam, mode, style, out) };
             return Ok(());
         }

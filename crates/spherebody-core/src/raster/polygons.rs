@@ -199,10 +199,8 @@ pub(crate) fn draw(buf: &mut Fragments, cam: &Camera, poly: &ProjectedPolygon, r
         let fill = |buf: &mut Fragments, a: usize, b: usize| {
             for px in a..b {
                 let z = flat.unwrap_or_else(|| poly.depth(cam, px as f64 + 0.5, v) as f32);
-                {
-                    let i = buf.at(px, py);
-                    buf.opaque(i, z, rank);
-                }
+                let i = buf.at(px, py);
+                buf.opaque(i, z, rank);
             }
         };
         for pair in s.xs.chunks_exact(2) {
@@ -229,17 +227,11 @@ pub(crate) fn draw(buf: &mut Fragments, cam: &Camera, poly: &ProjectedPolygon, r
                 if c <= 0.0 {
                     continue;
                 }
-                let z = flat.unwrap_or_else(|| poly.depth(cam, px as f64 + 0.5, v) as f32);
+                let (z, i) = (flat.unwrap_or_else(|| poly.depth(cam, px as f64 + 0.5, v) as f32), buf.at(px, py));
                 if c >= 1.0 {
-                    {
-                        let i = buf.at(px, py);
-                        buf.opaque(i, z, rank);
-                    }
+                    buf.opaque(i, z, rank);
                 } else {
-                    {
-                        let i = buf.at(px, py);
-                        buf.partial(i, key(z, rank), c as f32);
-                    }
+                    buf.partial(i, key(z, rank), c as f32);
                 }
             }
         }

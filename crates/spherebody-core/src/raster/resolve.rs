@@ -6,7 +6,7 @@
 use super::buffer::{key_depth, key_rank, EMPTY, NO_RANK, PARTIALS, TILE};
 use super::camera::{Camera, Projection};
 use super::lanes::{plain_pixels, shaded_pixels, Palette, Shading};
-use super::{to_u8, Item, Mode, Renderer, Style};
+use super::{Item, Mode, Renderer, Style};
 use glam::DVec3;
 
 #[inline(always)]
@@ -15,27 +15,24 @@ pub(super) fn resolve(r: &Renderer, cam: &Camera, mode: Mode, style: &Style, out
     let (zn, zf) = r.depth_range;
     let (near, far) = (style.near_far[0] as f32, style.near_far[1] as f32);
     let span = if zf > zn { (zf - zn) as f32 } else { 1.0 };
-    let cue = |z: f32| near + (far - near) * ((z - zn as f32) / span).clamp(0.0, 1.0);
-    let colors: Vec<[f32; 3]> = r.items.iter().map(|i| i.1.map(|c| c as f32)).collect();
+    let channel = |c: usize| r.items.iter().map(|i| i.1[c] as f32).collect();
+    let palette = Palette { red: channel(0), green: channel(1), blue: channel(2), z_near: zn as f32, span, near, far };
     let light = DVec3::new(-0.4, -0.6, -1.0).normalize();
     let shading = (mode == Mode::Shaded).then(|| shading(r, cam, light));
     let shade = |k: u64, px: usize, py: usize| -> [f32; 3] {
         let rank = key_rank(k) as usize;
-        let g = cue(key_depth(k));
-        let c = colors[rank];
+        let g = palette.cue(key_depth(k));
+        let c = [palette.red[rank], palette.green[rank], palette.blue[rank]];
         let Some(sh) = &shading else { return [c[0] * g, c[1] * g, c[2] * g] };
         let lit = sh.lambert(rank, px as f32 + 0.5, py as f32 + 0.5, key_depth(k)) * (0.6 + 0.4 * g);
         [c[0] * lit, c[1] * lit, c[2] * lit]
     };
     let bg = style.background.map(|c| c as f32);
-    let bg_px = style.background.map(to_u8);
-    let bg_px = [bg_px[0], bg_px[1], bg_px[2], 255];
+    let bg_px = style.background_px();
     let f = &r.frags;
     let mut overflow = f.overflow.clone();
     overflow.sort_unstable_by(|a, b| (a.0, a.1).cmp(&(b.0, b.1)));
     let mut many: Vec<(u64, f32)> = Vec::new();
-    // Pixels with an opaque fragment and no partial one, eight at a time.
-    let palette = Palette { red: colors.iter().map(|c| c[0]).collect(), green: colors.iter().map(|c| c[1]).collect(), blue: colors.iter().map(|c| c[2]).collect(), z_near: zn as f32, span, near, far };
     // One pixel, whatever its fragments.
     let mut pixel = |i: usize, px: usize, py: usize| -> [u8; 4] {
         let opaque = f.opaque_key(i);

@@ -14,7 +14,7 @@ use super::buffer::{Fragments, TILE};
 use super::coverage::disk_polygon_area;
 use super::edges::Candidates;
 use super::ellipse::SphereImage;
-use super::lanes::{depth_test, lane_bits, ray_depths, RowDepth, Simd};
+use super::lanes::{depth_test, lane_bits, ray_depths, Simd};
 use glam::DVec2;
 
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
@@ -90,7 +90,7 @@ fn row_span(img: &SphereImage, py: usize, x0: usize, x1: usize, antialiased: boo
 /// The nearest depth the sphere can have over the pixel squares of tile (tx, ty), less a
 /// margin for the rounding of the per-pixel f32 depths; None when it does not reach them.
 #[inline(always)]
-pub(super) fn tile_nearest(img: &SphereImage, fill: Fill, tx: usize, ty: usize) -> Option<f64> {
+fn tile_nearest(img: &SphereImage, fill: Fill, tx: usize, ty: usize) -> Option<f64> {
     let front = img.c.z - img.r;
     let margin = 1e-3 * img.r + 1e-6 * img.c.z.abs();
     if fill == Fill::Constant {
@@ -132,10 +132,10 @@ pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fi
             if covered | edge == 0 {
                 continue;
             }
-            let z = if fill == Fill::Constant { RowDepth::Constant(constant) } else { RowDepth::Lanes(ray_depths(simd, &ray, t0, py)) };
+            let zs = if fill == Fill::Constant { [constant; TILE] } else { ray_depths(simd, &ray, t0, py) };
             let c = buf.at(t0, py) / TILE;
             let chunk = &mut buf.chunks[c];
-            let (won, zs) = depth_test(simd, &mut chunk.depth, &mut chunk.rank, z, rank, covered | edge, covered);
+            let won = depth_test(simd, &mut chunk.depth, &mut chunk.rank, &zs, rank, covered | edge, covered);
             wrote |= won & covered != 0;
             let mut front = won & edge;
             while front != 0 {
@@ -151,7 +151,7 @@ pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fi
 /// Walks the tiles a sphere's rows reach, skipping those it is wholly behind; `tile` draws
 /// one and says whether it changed an opaque fragment (the tile's bound is then renewed).
 #[inline(always)]
-fn walk(buf: &mut Fragments, img: &SphereImage, fill: Fill, rows: &[RowSpan], y0: usize, mut tile: impl FnMut(&mut Fragments, usize, usize) -> bool) {
+pub(super) fn walk(buf: &mut Fragments, img: &SphereImage, fill: Fill, rows: &[RowSpan], y0: usize, mut tile: impl FnMut(&mut Fragments, usize, usize) -> bool) {
     let y1 = y0 + rows.len();
     if y1 == y0 {
         return;
