@@ -33,13 +33,58 @@ impl Simd {
     }
 }
 
-/// A sphere's depth over one tile: constant, or the orthographic
-/// z = c_z − √(base − (u₀ + lane)²) · inv (u₀ the first lane's offset from the centre in
-/// pixels, base = R² − Δv² in pixels², per row in `TileSpans`, inv the metres per pixel).
+/// An orthographic sphere over one 8 × 8 tile, in pixels relative to its image's centre:
+/// the first pixel centre's offsets u₀ = x₀ + ½ − c_x and v₀ = y₀ + ½ − c_y, the squared
+/// radius, the depth (constant, or the surface's z = c_z − √(R² − Δu² − Δv²) · inv, inv the
+/// metres per pixel) and whether edges are anti-aliased. Which pixels it covers comes from
+/// the same numbers: with anti-aliasing a pixel is covered when its farthest corner is inside
+/// (the disk is convex) and touched when its nearest point is; without, both are its centre
+/// being inside.
 #[derive(Clone, Copy, Debug)]
-pub(crate) enum TileDepth {
+pub(crate) struct DiskTile {
+    pub u0: f32,
+    pub v0: f32,
+    pub rp2: f32,
+    pub depth: DiskDepth,
+    pub aa: bool,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum DiskDepth {
     Constant(f32),
-    Ortho { u0: f32, cz: f32, inv: f32 },
+    Surface { cz: f32, inv: f32 },
+}
+
+impl DiskTile {
+    /// Row r's Δv, R² − Δv², and the squared vertical distances of its pixels' farthest and
+    /// nearest points (the terms every lane of the row shares).
+    #[inline(always)]
+    fn row(&self, r: usize) -> (f32, f32, f32, f32) {
+        let dv = self.v0 + r as f32;
+        let ay = dv.abs();
+        let near = (ay - 0.5).max(0.0);
+        (dv, self.rp2 - dv * dv, (ay + 0.5) * (ay + 0.5), near * near)
+    }
+
+    /// Lane l of row r: (covered, touched, depth).
+    #[inline(always)]
+    fn lane(&self, r: usize, l: usize) -> (bool, bool, f32) {
+        let (dv, base, far_v, near_v) = self.row(r);
+        let du = self.u0 + l as f32;
+        let ax = du.abs();
+        let near_u = (ax - 0.5).max(0.0);
+        let (covered, touched) = if self.aa {
+            ((ax + 0.5) * (ax + 0.5) + far_v <= self.rp2, near_u * near_u + near_v < self.rp2)
+        } else {
+            let inside = du * du + dv * dv <= self.rp2;
+            (inside, inside)
+        };
+        let z = match self.depth {
+            DiskDepth::Constant(z) => z,
+            DiskDepth::Surface { cz, inv } => cz - (base - du * du).max(0.0).sqrt() * inv,
+        };
+        (covered, touched, z)
+    }
 }
 
 /// A sphere in perspective for the ray–sphere depth: camera fx, fy, cx, cy, the centre in the
@@ -88,18 +133,6 @@ pub(crate) fn lane_bits(a: usize, b: usize) -> u32 {
     }
 }
 
-/// The sphere's depth in lane `l` of a tile row whose R² − Δv² is `base`.
-#[inline(always)]
-fn tile_z(z: TileDepth, base: f32, l: usize) -> f32 {
-    match z {
-        TileDepth::Constant(z) => z,
-        TileDepth::Ortho { u0, cz, inv } => {
-            let du = u0 + l as f32;
-            cz - (base - du * du).max(0.0).sqrt() * inv
-        }
-    }
-}
-
 /// The lanes (bits of `lanes`) of one tile row where the sphere, at depth `z` per lane, is in
 /// front of the opaque fragment (nearer depth, then the lower rank); those of them also in
 /// `write` take it. Returns those lanes.
@@ -125,46 +158,28 @@ pub(crate) fn depth_test(simd: Simd, depth: &mut [f32; TILE], ranks: &mut [u32; 
     won
 }
 
-/// One sphere over the rows of one tile: per row, the lanes [ca, cb) it touches and [fa, fb)
-/// it covers (relative to the tile's first column; ca ≥ cb for a row it misses), and the
-/// row's R² − Δv² (pixels²) for the orthographic depth.
-#[derive(Clone, Copy, Default)]
-pub(crate) struct TileSpans {
-    pub ca: [i32; TILE],
-    pub cb: [i32; TILE],
-    pub fa: [i32; TILE],
-    pub fb: [i32; TILE],
-    pub base: [f32; TILE],
-}
-
-/// The depth test of a sphere over the rows of one tile (`chunks`, one per row): covered
-/// pixels in front take the sphere; with `edges`, returns per row the bits of the edge pixels
-/// (touched, not covered) in front, with the sphere's depth in `zs` for those rows. Returns
-/// whether a pixel took the sphere, and those bits.
+/// The depth test of an orthographic sphere over one tile (`chunks`, one per row): covered
+/// pixels in front take the sphere. Returns whether one did and, with anti-aliasing, per row
+/// the bits of the edge pixels (touched, not covered) in front, with the sphere's depth in
+/// `zs` for the rows that have some.
 #[inline(always)]
-pub(crate) fn tile_test(simd: Simd, chunks: &mut [Chunk], spans: &TileSpans, z: TileDepth, rank: u32, edges: bool, zs: &mut [[f32; TILE]; TILE]) -> (bool, [u8; TILE]) {
+pub(crate) fn disk_tile(simd: Simd, chunks: &mut [Chunk], t: &DiskTile, rank: u32, zs: &mut [[f32; TILE]; TILE]) -> (bool, [u8; TILE]) {
     #[cfg(target_arch = "x86_64")]
     if simd.avx2 {
         // SAFETY: the CPU has AVX2 (`Simd::detect`).
-        return unsafe { avx2::tile_test(chunks, spans, z, rank, edges, zs) };
+        return unsafe { avx2::disk_tile(chunks, t, rank, zs) };
     }
     let _ = simd;
     let (mut took, mut front) = (false, [0u8; TILE]);
     for (r, chunk) in chunks.iter_mut().enumerate().take(TILE) {
-        if spans.ca[r] >= spans.cb[r] {
-            continue;
-        }
         for l in 0..TILE {
-            let z = tile_z(z, spans.base[r], l);
-            let li = l as i32;
-            let covered = li >= spans.fa[r] && li < spans.fb[r];
-            let touched = li >= spans.ca[r] && li < spans.cb[r];
+            let (covered, touched, z) = t.lane(r, l);
             let nearer = z < chunk.depth[l] || (z == chunk.depth[l] && rank < chunk.rank[l]);
             if nearer && covered {
                 chunk.depth[l] = z;
                 chunk.rank[l] = rank;
                 took = true;
-            } else if nearer && touched && edges {
+            } else if nearer && touched && t.aa {
                 front[r] |= 1 << l;
             }
             zs[r][l] = z;
@@ -278,7 +293,7 @@ pub(crate) fn plain_pixels(simd: Simd, p: &Palette, depth: &[f32; TILE], ranks: 
 
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{Chunk, Palette, RaySphere, Shading, TileDepth, TileSpans};
+    use super::{Chunk, DiskDepth, DiskTile, Palette, RaySphere, Shading};
     use std::arch::x86_64::*;
 
     #[inline]
@@ -325,43 +340,47 @@ mod avx2 {
 
     #[inline]
     #[target_feature(enable = "avx2")]
-    pub(super) unsafe fn tile_test(chunks: &mut [Chunk], spans: &TileSpans, z: TileDepth, rank: u32, edges: bool, zs: &mut [[f32; 8]; 8]) -> (bool, [u8; 8]) {
-        let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    pub(super) unsafe fn disk_tile(chunks: &mut [Chunk], t: &DiskTile, rank: u32, zs: &mut [[f32; 8]; 8]) -> (bool, [u8; 8]) {
         let flip = _mm256_set1_epi32(i32::MIN);
         let rank_flipped = _mm256_set1_epi32((rank ^ 0x8000_0000) as i32);
         let ranks = _mm256_set1_epi32(rank as i32);
-        let (constant, du2, cz, inv) = match z {
-            TileDepth::Constant(z) => (Some(_mm256_set1_ps(z)), _mm256_setzero_ps(), 0.0, 0.0),
-            TileDepth::Ortho { u0, cz, inv } => {
-                let du = _mm256_add_ps(_mm256_set1_ps(u0), _mm256_cvtepi32_ps(lane));
-                (None, _mm256_mul_ps(du, du), cz, inv)
-            }
-        };
-        let (cz, inv) = (_mm256_set1_ps(cz), _mm256_set1_ps(inv));
+        let (half, zero, rp2) = (_mm256_set1_ps(0.5), _mm256_setzero_ps(), _mm256_set1_ps(t.rp2));
+        // The lanes' terms, shared by the rows (as `DiskTile::lane`).
+        let du = _mm256_add_ps(_mm256_set1_ps(t.u0), _mm256_cvtepi32_ps(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
+        let ax = _mm256_andnot_ps(_mm256_set1_ps(-0.0), du);
+        let far_u = _mm256_mul_ps(_mm256_add_ps(ax, half), _mm256_add_ps(ax, half));
+        let near_u = _mm256_max_ps(_mm256_sub_ps(ax, half), zero);
+        let (near_u, du2) = (_mm256_mul_ps(near_u, near_u), _mm256_mul_ps(du, du));
         let (mut took, mut front) = (_mm256_setzero_si256(), [0u8; 8]);
         for (r, chunk) in chunks.iter_mut().enumerate().take(8) {
-            if spans.ca[r] >= spans.cb[r] {
+            let (dv, base, far_v, near_v) = t.row(r);
+            let (covered, touched) = if t.aa {
+                let covered = _mm256_cmp_ps::<_CMP_LE_OQ>(_mm256_add_ps(far_u, _mm256_set1_ps(far_v)), rp2);
+                (covered, _mm256_cmp_ps::<_CMP_LT_OQ>(_mm256_add_ps(near_u, _mm256_set1_ps(near_v)), rp2))
+            } else {
+                let inside = _mm256_cmp_ps::<_CMP_LE_OQ>(_mm256_add_ps(du2, _mm256_set1_ps(dv * dv)), rp2);
+                (inside, inside)
+            };
+            if _mm256_movemask_ps(touched) == 0 {
                 continue;
             }
-            let z = match constant {
-                Some(z) => z,
-                None => {
-                    let h2 = _mm256_max_ps(_mm256_sub_ps(_mm256_set1_ps(spans.base[r]), du2), _mm256_setzero_ps());
-                    _mm256_sub_ps(cz, _mm256_mul_ps(_mm256_sqrt_ps(h2), inv))
+            let z = match t.depth {
+                DiskDepth::Constant(z) => _mm256_set1_ps(z),
+                DiskDepth::Surface { cz, inv } => {
+                    let h = _mm256_sqrt_ps(_mm256_max_ps(_mm256_sub_ps(_mm256_set1_ps(base), du2), zero));
+                    _mm256_sub_ps(_mm256_set1_ps(cz), _mm256_mul_ps(h, _mm256_set1_ps(inv)))
                 }
             };
-            let within = |a: i32, b: i32| _mm256_and_si256(_mm256_cmpgt_epi32(lane, _mm256_set1_epi32(a - 1)), _mm256_cmpgt_epi32(_mm256_set1_epi32(b), lane));
-            let covered = within(spans.fa[r], spans.fb[r]);
             let d = _mm256_loadu_ps(chunk.depth.as_ptr());
             let k = _mm256_loadu_si256(chunk.rank.as_ptr() as *const __m256i);
             let lower = _mm256_cmpgt_epi32(_mm256_xor_si256(k, flip), rank_flipped);
             let nearer = _mm256_or_si256(_mm256_castps_si256(_mm256_cmp_ps::<_CMP_LT_OQ>(z, d)), _mm256_and_si256(_mm256_castps_si256(_mm256_cmp_ps::<_CMP_EQ_OQ>(z, d)), lower));
-            let take = _mm256_and_si256(nearer, covered);
+            let take = _mm256_and_si256(nearer, _mm256_castps_si256(covered));
             _mm256_storeu_ps(chunk.depth.as_mut_ptr(), _mm256_blendv_ps(d, z, _mm256_castsi256_ps(take)));
             _mm256_storeu_si256(chunk.rank.as_mut_ptr() as *mut __m256i, _mm256_blendv_epi8(k, ranks, take));
             took = _mm256_or_si256(took, take);
-            if edges {
-                let edge = _mm256_andnot_si256(covered, within(spans.ca[r], spans.cb[r]));
+            if t.aa {
+                let edge = _mm256_andnot_si256(_mm256_castps_si256(covered), _mm256_castps_si256(touched));
                 front[r] = _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_and_si256(nearer, edge))) as u8;
                 _mm256_storeu_ps(zs[r].as_mut_ptr(), z);
             }

@@ -122,7 +122,6 @@ pub struct Renderer {
     frags: Fragments,
     lines: LineBuffer,
     sphere_scratch: SphereScratch,
-    disk_scratch: disks::DiskScratch,
     candidates: edges::Candidates,
     poly: PolygonScratch,
     images: Vec<SphereImage>,
@@ -315,7 +314,7 @@ impl Renderer {
         for (slot, &i) in self.near_first.iter().enumerate() {
             let (img, rank) = (&self.images[i as usize], self.image_rank[i as usize]);
             if img.is_orthographic() {
-                disks::draw_covered(&mut self.frags, img, rank, fill, simd, &mut self.disk_scratch, &mut self.candidates, slot);
+                disks::draw_covered(&mut self.frags, img, rank, fill, simd, &mut self.candidates, slot);
             } else {
                 spheres::draw_covered(&mut self.frags, img, rank, fill, simd, &mut self.sphere_scratch, &mut self.candidates, slot);
             }

@@ -28,7 +28,7 @@ pub(crate) enum Fill {
 /// square wholly inside with anti-aliasing, their centre inside otherwise); the rest of
 /// [ca, cb) are edge pixels.
 #[derive(Clone, Copy, Default)]
-pub(super) struct RowSpan {
+struct RowSpan {
     pub ca: usize,
     pub cb: usize,
     pub fa: usize,
@@ -43,7 +43,7 @@ pub(crate) struct SphereScratch {
 
 /// Pixel index range [a, b) of centres px + ½ within [l, r], clipped to [x0, x1).
 #[inline]
-pub(super) fn centre_span(l: f64, r: f64, x0: usize, x1: usize) -> (usize, usize) {
+fn centre_span(l: f64, r: f64, x0: usize, x1: usize) -> (usize, usize) {
     let a = (l - 0.5).ceil().max(x0 as f64);
     let b = ((r - 0.5).floor() + 1.0).min(x1 as f64);
     if a < b {
@@ -87,24 +87,15 @@ fn row_span(img: &SphereImage, py: usize, x0: usize, x1: usize, antialiased: boo
     RowSpan { ca, cb, fa, fb }
 }
 
-/// The nearest depth the sphere can have over the pixel squares of tile (tx, ty), less a
-/// margin for the rounding of the per-pixel f32 depths; None when it does not reach them.
+/// The nearest depth of a sphere in perspective, less a margin for the rounding of the
+/// per-pixel f32 depths.
 #[inline(always)]
-fn tile_nearest(img: &SphereImage, fill: Fill, tx: usize, ty: usize) -> Option<f64> {
+fn nearest(img: &SphereImage, fill: Fill) -> f64 {
     let front = img.c.z - img.r;
-    let margin = 1e-3 * img.r + 1e-6 * img.c.z.abs();
     if fill == Fill::Constant {
-        return Some(front as f32 as f64);
+        return front as f32 as f64;
     }
-    if !img.is_orthographic() {
-        return Some(front - margin);
-    }
-    let rp = 1.0 / img.l[0];
-    let (x0, y0) = ((tx * TILE) as f64, (ty * TILE) as f64);
-    let qx = img.center.x.clamp(x0, x0 + TILE as f64) - img.center.x;
-    let qy = img.center.y.clamp(y0, y0 + TILE as f64) - img.center.y;
-    let h2 = rp * rp - qx * qx - qy * qy;
-    (h2 > 0.0).then(|| img.c.z - h2.sqrt() * (img.r * img.l[0]) - margin)
+    front - (1e-3 * img.r + 1e-6 * img.c.z.abs())
 }
 
 /// Pass 1 of a sphere in perspective: the pixels it covers wholly (all of them without
@@ -151,11 +142,12 @@ pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fi
 /// Walks the tiles a sphere's rows reach, skipping those it is wholly behind; `tile` draws
 /// one and says whether it changed an opaque fragment (the tile's bound is then renewed).
 #[inline(always)]
-pub(super) fn walk(buf: &mut Fragments, img: &SphereImage, fill: Fill, rows: &[RowSpan], y0: usize, mut tile: impl FnMut(&mut Fragments, usize, usize) -> bool) {
+fn walk(buf: &mut Fragments, img: &SphereImage, fill: Fill, rows: &[RowSpan], y0: usize, mut tile: impl FnMut(&mut Fragments, usize, usize) -> bool) {
     let y1 = y0 + rows.len();
     if y1 == y0 {
         return;
     }
+    let near = nearest(img, fill);
     for ty in y0 / TILE..=(y1 - 1) / TILE {
         let (ra, rb) = ((ty * TILE).max(y0), (ty * TILE + TILE).min(y1));
         let (mut lo, mut hi) = (usize::MAX, 0);
@@ -170,9 +162,8 @@ pub(super) fn walk(buf: &mut Fragments, img: &SphereImage, fill: Fill, rows: &[R
             continue;
         }
         for tx in lo / TILE..=(hi - 1) / TILE {
-            match tile_nearest(img, fill, tx, ty) {
-                Some(z) if z <= buf.tile_max[ty * buf.tiles_x + tx] as f64 => {}
-                _ => continue,
+            if near > buf.tile_max[ty * buf.tiles_x + tx] as f64 {
+                continue;
             }
             if tile(buf, tx, ty) {
                 buf.update_tile(tx, ty);
