@@ -4,8 +4,9 @@
 
 /// arcsin on [−1, 1], correct to about 1e-15: a minimax-free Taylor form on |t| ≤ ½ and the
 /// half-angle identity asin t = π/2 − 2 asin √((1 − t)/2) above. Written out (not libm) so
-/// that every machine draws the same bytes.
-#[inline]
+/// that every machine draws the same bytes, and without a branch (both arguments are formed
+/// and one series evaluated), so that loops over many values vectorise.
+#[inline(always)]
 pub fn asin(t: f64) -> f64 {
     let a = t.abs().min(1.0);
     // Four interleaved Horner chains in x⁸ (Estrin's split) keep the latency short.
@@ -21,8 +22,9 @@ pub fn asin(t: f64) -> f64 {
         }
         x * ((acc[0] + y * acc[1]) + y2 * (acc[2] + y * acc[3]))
     };
-    let r = if a <= 0.5 { small(a) } else { std::f64::consts::FRAC_PI_2 - 2.0 * small(((1.0 - a) * 0.5).sqrt()) };
-    r.copysign(t)
+    let high = a > 0.5;
+    let p = small(select(high, ((1.0 - a) * 0.5).sqrt(), a));
+    select(high, std::f64::consts::FRAC_PI_2 - 2.0 * p, p).copysign(t)
 }
 
 /// Taylor coefficients of asin x / x in x²: (2n)! / (4ⁿ (n!)² (2n + 1)); 24 terms reach
@@ -40,9 +42,9 @@ const ASIN_SERIES: [f64; 24] = {
 };
 
 /// ∫ √(R² − u²) du from −R to `a` (clamped to [−R, R]).
-#[inline]
+#[inline(always)]
 pub fn half_disk(a: f64, r: f64) -> f64 {
-    let a = a.clamp(-r, r);
+    let a = a.max(-r).min(r);
     let s = (r * r - a * a).max(0.0).sqrt();
     0.5 * (a * s + r * r * asin(a / r)) + 0.25 * std::f64::consts::PI * r * r
 }
@@ -88,61 +90,57 @@ pub fn disk_rect_area(cx: f64, cy: f64, r: f64, x0: f64, x1: f64, y0: f64, y1: f
 }
 
 /// Exact pixel coverage of one circle, with the primitive G(x) = ∫₋ᵣˣ √(r² − u²) du
-/// evaluated at most once per pixel column boundary and once per row boundary (on first use:
-/// hidden edges cost nothing), so that each pixel costs four corner terms of plain arithmetic
-/// (the same closed form as `disk_rect_area`).
+/// evaluated once per pixel column boundary and once per row boundary of the circle's box
+/// (in plain loops without branches, which vectorise), so that each pixel costs four corner
+/// terms of plain arithmetic (the same closed form as `disk_rect_area`).
 #[derive(Default)]
 pub struct CircleCoverage {
     r: f64,
-    cx: f64,
-    cy: f64,
     half_area: f64,
     x0: usize,
     y0: usize,
-    /// x − cx and G(x − cx) at column boundaries x0, x0 + 1, … (NaN: not yet computed)
-    cols: Vec<(f64, f64)>,
-    /// y − cy, w = √(r² − y²) and G(w) at row boundaries y0, y0 + 1, …
-    rows: Vec<(f64, f64, f64)>,
+    /// At column boundaries x0, x0 + 1, …: x − cx and G(x − cx).
+    col_x: Vec<f64>,
+    col_g: Vec<f64>,
+    /// At row boundaries y0, y0 + 1, …: y − cy, w = √(r² − y²) and G(w).
+    row_y: Vec<f64>,
+    row_w: Vec<f64>,
+    row_g: Vec<f64>,
 }
 
 impl CircleCoverage {
     /// Prepares the pixel squares [x0, x1) × [y0, y1) for the circle at (cx, cy), radius r.
-    #[inline]
+    #[inline(always)]
     pub fn prepare(&mut self, cx: f64, cy: f64, r: f64, (x0, x1, y0, y1): (usize, usize, usize, usize)) {
-        (self.r, self.cx, self.cy) = (r, cx, cy);
+        (self.r, self.x0, self.y0) = (r, x0, y0);
         self.half_area = 0.5 * std::f64::consts::PI * r * r;
-        self.x0 = x0;
-        self.y0 = y0;
-        self.cols.clear();
-        self.cols.resize(x1 - x0 + 1, (f64::NAN, 0.0));
-        self.rows.clear();
-        self.rows.resize(y1 - y0 + 1, (f64::NAN, 0.0, 0.0));
-    }
-
-    #[inline]
-    fn col(&mut self, i: usize) -> (f64, f64) {
-        let c = &mut self.cols[i];
-        if c.0.is_nan() {
-            let dx = (self.x0 + i) as f64 - self.cx;
-            *c = (dx, half_disk(dx, self.r));
+        let (nx, ny) = (x1 - x0 + 1, y1 - y0 + 1);
+        for v in [&mut self.col_x, &mut self.col_g] {
+            v.resize(nx, 0.0);
         }
-        *c
-    }
-
-    #[inline]
-    fn row(&mut self, j: usize) -> (f64, f64, f64) {
-        let r = self.r;
-        let c = &mut self.rows[j];
-        if c.0.is_nan() {
-            let dy = (self.y0 + j) as f64 - self.cy;
-            let w = (r * r - dy * dy).max(0.0).sqrt();
-            *c = (dy, w, half_disk(w, r));
+        for v in [&mut self.row_y, &mut self.row_w, &mut self.row_g] {
+            v.resize(ny, 0.0);
         }
-        *c
+        for (k, x) in self.col_x.iter_mut().enumerate() {
+            *x = (x0 + k) as f64 - cx;
+        }
+        for (g, &x) in self.col_g.iter_mut().zip(&self.col_x) {
+            *g = half_disk(x, r);
+        }
+        for (k, y) in self.row_y.iter_mut().enumerate() {
+            *y = (y0 + k) as f64 - cy;
+        }
+        for (w, &y) in self.row_w.iter_mut().zip(&self.row_y) {
+            *w = (r * r - y * y).max(0.0).sqrt();
+        }
+        for (g, &w) in self.row_g.iter_mut().zip(&self.row_w) {
+            *g = half_disk(w, r);
+        }
     }
 
-    #[inline]
-    fn corner(&self, (x, gx): (f64, f64), (y, w, gw): (f64, f64, f64)) -> f64 {
+    #[inline(always)]
+    fn corner(&self, i: usize, j: usize) -> f64 {
+        let (x, gx, y, w, gw) = (self.col_x[i], self.col_g[i], self.row_y[j], self.row_w[j], self.row_g[j]);
         // No special cases: beyond the disk w = 0 and G is clamped, which gives the same
         // values; every choice is a select (no data-dependent branch).
         let gmw = self.half_area - gw; // G(−w)
@@ -152,17 +150,16 @@ impl CircleCoverage {
     }
 
     /// Covered area of pixel (px, py), which must lie in the prepared box.
-    #[inline]
-    pub fn pixel(&mut self, px: usize, py: usize) -> f64 {
+    #[inline(always)]
+    pub fn pixel(&self, px: usize, py: usize) -> f64 {
         let (i, j) = (px - self.x0, py - self.y0);
-        let (c0, c1, r0, r1) = (self.col(i), self.col(i + 1), self.row(j), self.row(j + 1));
-        (self.corner(c1, r1) - self.corner(c0, r1) - self.corner(c1, r0) + self.corner(c0, r0)).clamp(0.0, 1.0)
+        (self.corner(i + 1, j + 1) - self.corner(i, j + 1) - self.corner(i + 1, j) + self.corner(i, j)).clamp(0.0, 1.0)
     }
 }
 
 /// `if c { a } else { b }` with both sides computed (so that it compiles to a blend).
 #[inline(always)]
-fn select(c: bool, a: f64, b: f64) -> f64 {
+pub(crate) fn select(c: bool, a: f64, b: f64) -> f64 {
     f64::from_bits((a.to_bits() & (c as u64).wrapping_neg()) | (b.to_bits() & (!c as u64).wrapping_neg()))
 }
 
