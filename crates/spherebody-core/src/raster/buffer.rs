@@ -217,8 +217,10 @@ impl Fragments {
     }
 }
 
-/// The nearest partial fragments of one pixel, by key.
+/// The nearest partial fragments of one pixel, by key (laid out in C order: the eight-lane
+/// resolve gathers its fields by offset).
 #[derive(Clone, Copy)]
+#[repr(C)]
 pub(crate) struct Partials {
     pub count: u32,
     pub keys: [u64; PARTIALS],

@@ -5,7 +5,7 @@
 //! an AVX2 form doing the same IEEE operations in the same order (no fused multiply–add), so
 //! both draw the same bytes; `Simd::detect` picks the AVX2 form where the CPU has it.
 
-use super::buffer::{Chunk, TILE};
+use super::buffer::{Chunk, Partials, NO_RANK, TILE};
 
 /// Which form of the loops runs.
 #[derive(Clone, Copy, Debug, Default)]
@@ -291,9 +291,38 @@ pub(crate) fn plain_pixels(simd: Simd, p: &Palette, depth: &[f32; TILE], ranks: 
     }
 }
 
+/// RGBA8 of eight pixels of a tile row that are not all plain, where the lanes can do it:
+/// empty pixels (the background), plain ones (as `plain_pixels`) and those with one partial
+/// fragment (composited over the opaque fragment or the background, as the general rule in
+/// `resolve` does). Returns the lanes left for that rule (several partial fragments; every
+/// lane with one in the portable form).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn edge_pixels(simd: Simd, p: &Palette, depth: &[f32; TILE], ranks: &[u32; TILE], slots: &[u32; TILE], pool: &[Partials], bg: [f32; 3], bg_px: [u8; 4], out: &mut [u8]) -> u32 {
+    #[cfg(target_arch = "x86_64")]
+    if simd.avx2 && !p.red.is_empty() && p.green.len() == p.red.len() && p.blue.len() == p.red.len() && slots.iter().all(|&s| (s as usize) <= pool.len()) {
+        // SAFETY: AVX2 is present; every slot indexes the pool (checked just above) and the
+        // ranks are clamped to the palette's length there; `out` holds 32 bytes (the slice
+        // index below panics otherwise).
+        return unsafe { avx2::edge_pixels(p, depth, ranks, slots, pool, bg, bg_px, &mut out[..4 * TILE]) };
+    }
+    let _ = (simd, bg);
+    let plain = ranks.map(|k| if k == NO_RANK { 0 } else { k });
+    plain_pixels(simd, p, depth, &plain, out);
+    let mut rest = 0;
+    for l in 0..TILE {
+        if slots[l] != 0 {
+            rest |= 1 << l;
+        } else if ranks[l] == NO_RANK {
+            out[4 * l..4 * l + 4].copy_from_slice(&bg_px);
+        }
+    }
+    rest
+}
+
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{Chunk, DiskDepth, DiskTile, Palette, RaySphere, Shading};
+    use super::{Chunk, DiskDepth, DiskTile, Palette, Partials, RaySphere, Shading};
     use std::arch::x86_64::*;
 
     #[inline]
@@ -440,6 +469,71 @@ mod avx2 {
         let (r, g, b) = (channel(&p.red), channel(&p.green), channel(&p.blue));
         let px = _mm256_or_si256(_mm256_or_si256(r, _mm256_slli_epi32::<8>(g)), _mm256_or_si256(_mm256_slli_epi32::<16>(b), _mm256_set1_epi32(0xff00_0000u32 as i32)));
         _mm256_storeu_si256(out.as_mut_ptr() as *mut __m256i, px);
+    }
+
+    /// The depth cue of `Palette::cue`, eight lanes.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    unsafe fn cue(p: &Palette, z: __m256) -> __m256 {
+        let t = _mm256_div_ps(_mm256_sub_ps(z, _mm256_set1_ps(p.z_near)), _mm256_set1_ps(p.span));
+        let t = _mm256_min_ps(_mm256_max_ps(t, _mm256_setzero_ps()), _mm256_set1_ps(1.0));
+        _mm256_add_ps(_mm256_set1_ps(p.near), _mm256_mul_ps(_mm256_set1_ps(p.far - p.near), t))
+    }
+
+    /// A colour in 0..1 to its RGBA8 channel, as `as u8` does: clamp to [0, 255], truncate.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    unsafe fn channel_u8(v: __m256) -> __m256i {
+        let v = _mm256_add_ps(_mm256_mul_ps(v, _mm256_set1_ps(255.0)), _mm256_set1_ps(0.5));
+        _mm256_cvttps_epi32(_mm256_min_ps(_mm256_max_ps(v, _mm256_setzero_ps()), _mm256_set1_ps(255.0)))
+    }
+
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    #[allow(clippy::too_many_arguments)]
+    pub(super) unsafe fn edge_pixels(p: &Palette, depth: &[f32; 8], ranks: &[u32; 8], slots: &[u32; 8], pool: &[Partials], bg: [f32; 3], bg_px: [u8; 4], out: &mut [u8]) -> u32 {
+        let (zero, ones, flip) = (_mm256_setzero_si256(), _mm256_set1_epi32(-1), _mm256_set1_epi32(i32::MIN));
+        let k = _mm256_loadu_si256(ranks.as_ptr() as *const __m256i);
+        let z = _mm256_loadu_ps(depth.as_ptr());
+        let s = _mm256_loadu_si256(slots.as_ptr() as *const __m256i);
+        let none = _mm256_cmpeq_epi32(k, ones);
+        let has = _mm256_xor_si256(_mm256_cmpeq_epi32(s, zero), ones);
+        // Byte offsets of the lanes' entries in the pool (slot − 1 entries in).
+        let entry = _mm256_sub_epi32(s, _mm256_set1_epi32(1));
+        let at = |field: usize| _mm256_add_epi32(_mm256_mullo_epi32(entry, _mm256_set1_epi32(std::mem::size_of::<Partials>() as i32)), _mm256_set1_epi32(field as i32));
+        let base = pool.as_ptr() as *const i32;
+        let gather = |field: usize| _mm256_mask_i32gather_epi32::<1>(zero, base, at(field), has);
+        let key0 = std::mem::offset_of!(Partials, keys);
+        let count = gather(std::mem::offset_of!(Partials, count));
+        let (rank_p, ordered_p) = (gather(key0), gather(key0 + 4));
+        let a = _mm256_castsi256_ps(gather(std::mem::offset_of!(Partials, cover)));
+        let single = _mm256_and_si256(has, _mm256_cmpeq_epi32(count, _mm256_set1_epi32(1)));
+        // In front of the opaque fragment: its key below the opaque one's (depth bits ordered
+        // as `buffer::key`, then the rank; an empty pixel's +∞ and NO_RANK lose to any).
+        let bz = _mm256_castps_si256(z);
+        let ordered_o = _mm256_xor_si256(bz, _mm256_or_si256(_mm256_srai_epi32::<31>(bz), flip));
+        let below = |x: __m256i, y: __m256i| _mm256_cmpgt_epi32(_mm256_xor_si256(y, flip), _mm256_xor_si256(x, flip));
+        let front = _mm256_and_si256(single, _mm256_or_si256(below(ordered_p, ordered_o), _mm256_and_si256(_mm256_cmpeq_epi32(ordered_p, ordered_o), below(rank_p, k))));
+        // The partial fragment's depth back from its ordered bits (`buffer::key_depth`).
+        let positive = _mm256_cmpgt_epi32(zero, ordered_p);
+        let z_p = _mm256_castsi256_ps(_mm256_blendv_epi8(_mm256_xor_si256(ordered_p, ones), _mm256_andnot_si256(flip, ordered_p), positive));
+        let (g, g_p) = (cue(p, z), cue(p, z_p));
+        // Ranks in the palette (they all are; the clamp keeps the gathers in bounds whatever).
+        let last = _mm256_set1_epi32(p.red.len() as i32 - 1);
+        let (k0, kp) = (_mm256_min_epu32(_mm256_andnot_si256(none, k), last), _mm256_min_epu32(_mm256_and_si256(front, rank_p), last));
+        let t = _mm256_sub_ps(_mm256_set1_ps(1.0), a);
+        let front_ps = _mm256_castsi256_ps(front);
+        let channel = |table: &[f32], bg: f32| {
+            let under = _mm256_blendv_ps(_mm256_mul_ps(_mm256_i32gather_ps::<4>(table.as_ptr(), k0), g), _mm256_set1_ps(bg), _mm256_castsi256_ps(none));
+            let over = _mm256_mul_ps(_mm256_i32gather_ps::<4>(table.as_ptr(), kp), g_p);
+            channel_u8(_mm256_blendv_ps(under, _mm256_add_ps(_mm256_mul_ps(a, over), _mm256_mul_ps(t, under)), front_ps))
+        };
+        let (r, g, b) = (channel(&p.red, bg[0]), channel(&p.green, bg[1]), channel(&p.blue, bg[2]));
+        let px = _mm256_or_si256(_mm256_or_si256(r, _mm256_slli_epi32::<8>(g)), _mm256_or_si256(_mm256_slli_epi32::<16>(b), _mm256_set1_epi32(0xff00_0000u32 as i32)));
+        let empty = _mm256_andnot_si256(has, none);
+        let px = _mm256_blendv_epi8(px, _mm256_set1_epi32(i32::from_ne_bytes(bg_px)), empty);
+        _mm256_storeu_si256(out.as_mut_ptr() as *mut __m256i, px);
+        _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_andnot_si256(single, has))) as u32
     }
 
     #[inline]

@@ -5,7 +5,7 @@
 
 use super::buffer::{key_depth, key_rank, EMPTY, NO_RANK, PARTIALS, TILE};
 use super::camera::{Camera, Projection};
-use super::lanes::{plain_pixels, shaded_pixels, Palette, Shading};
+use super::lanes::{edge_pixels, plain_pixels, shaded_pixels, Palette, Shading};
 use super::{Item, Mode, Renderer, Style};
 use glam::DVec3;
 
@@ -114,14 +114,14 @@ pub(super) fn resolve(r: &Renderer, cam: &Camera, mode: Mode, style: &Style, out
                 fill(chunk, bg_px);
                 continue;
             }
-            if plain_lanes != 0 {
-                let (depth, ranks) = (&f.chunks[i / TILE].depth, &ranks.map(|k| if k == NO_RANK { 0 } else { k }));
-                match &shading {
-                    None => plain_pixels(simd, &palette, depth, ranks, chunk),
-                    Some(sh) => shaded_pixels(simd, &palette, sh, depth, ranks, px, py, chunk),
-                }
-            }
+            let depth = &f.chunks[i / TILE].depth;
             let mut rest = !plain_lanes & ((1 << TILE) - 1);
+            match &shading {
+                None if rest == 0 => plain_pixels(simd, &palette, depth, ranks, chunk),
+                None => rest = edge_pixels(simd, &palette, depth, ranks, slots, &f.partials, bg, bg_px, chunk),
+                Some(sh) if plain_lanes != 0 => shaded_pixels(simd, &palette, sh, depth, &ranks.map(|k| if k == NO_RANK { 0 } else { k }), px, py, chunk),
+                Some(_) => {}
+            }
             while rest != 0 {
                 let l = rest.trailing_zeros() as usize;
                 rest &= rest - 1;
