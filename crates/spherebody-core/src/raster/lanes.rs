@@ -461,8 +461,12 @@ mod avx2 {
     #[inline]
     #[target_feature(enable = "avx2")]
     unsafe fn store_rgba(out: &mut [u8], k: __m256i, p: &Palette, factor: __m256) {
+        // One rank over the eight lanes (inside a sphere's image): its colour broadcast, not
+        // gathered.
+        let first = _mm256_cvtsi256_si32(k);
+        let one = _mm256_movemask_epi8(_mm256_cmpeq_epi32(k, _mm256_set1_epi32(first))) == -1;
         let channel = |table: &[f32]| {
-            let c = _mm256_i32gather_ps::<4>(table.as_ptr(), k);
+            let c = if one { _mm256_set1_ps(table[first as u32 as usize]) } else { _mm256_i32gather_ps::<4>(table.as_ptr(), k) };
             let v = _mm256_add_ps(_mm256_mul_ps(_mm256_mul_ps(c, factor), _mm256_set1_ps(255.0)), _mm256_set1_ps(0.5));
             _mm256_cvttps_epi32(_mm256_min_ps(_mm256_max_ps(v, _mm256_setzero_ps()), _mm256_set1_ps(255.0)))
         };
