@@ -190,6 +190,78 @@ fn disk_triangle(p: glam::DVec2, q: glam::DVec2) -> f64 {
     area
 }
 
+/// Area of the unit disk inside a convex quadrilateral given counter-clockwise (x right, y
+/// up; a pixel square mapped by an orientation-preserving affine map). The boundary of the
+/// intersection alternates pieces of the quadrilateral's edges (inside the disk) and arcs of
+/// the circle (each from where the boundary leaves the disk to where it comes back), so the
+/// area is the shoelace area of the clipped polygon, with each exit–entry pair joined by its
+/// chord, plus the circular segment between each chord and its arc, ½(θ − sin θ). One
+/// arcsine per arc, no angle function otherwise.
+pub fn disk_quad_area(q: &[glam::DVec2; 4]) -> f64 {
+    use glam::DVec2;
+    let inside = q.map(|p| p.length_squared() <= 1.0);
+    // The clipped boundary, and its crossings in order: (point, leaving the disk).
+    let (mut pts, mut n) = ([DVec2::ZERO; 12], 0);
+    let (mut events, mut m) = ([(DVec2::ZERO, false); 8], 0);
+    for k in 0..4 {
+        let (p, nxt) = (q[k], q[(k + 1) % 4]);
+        if inside[k] {
+            pts[n] = p;
+            n += 1;
+        }
+        let d = nxt - p;
+        let (a, b, c) = (d.length_squared(), p.dot(d), p.length_squared() - 1.0);
+        let disc = b * b - a * c;
+        if a <= 0.0 || disc <= 0.0 {
+            continue;
+        }
+        let root = disc.sqrt();
+        let (t_in, t_out) = ((-b - root) / a, (-b + root) / a);
+        let mut cross = |t: f64, leaving: bool| {
+            let x = p + d * t.clamp(0.0, 1.0);
+            pts[n] = x;
+            n += 1;
+            events[m] = (x, leaving);
+            m += 1;
+        };
+        match (inside[k], inside[(k + 1) % 4]) {
+            (true, false) => cross(t_out, true),
+            (false, true) => cross(t_in, false),
+            (false, false) if t_in > 0.0 && t_out < 1.0 => {
+                cross(t_in, false);
+                cross(t_out, true);
+            }
+            _ => {}
+        }
+    }
+    if m == 0 {
+        if inside[0] {
+            return shoelace(&q[..]);
+        }
+        // Wholly outside, or the disk wholly inside the quadrilateral.
+        let around = (0..4).all(|k| (q[(k + 1) % 4] - q[k]).perp_dot(-q[k]) >= 0.0);
+        return if around { std::f64::consts::PI } else { 0.0 };
+    }
+    let mut area = shoelace(&pts[..n]);
+    for i in 0..m {
+        let (e, leaving) = events[i];
+        let (f, entering) = (events[(i + 1) % m].0, !events[(i + 1) % m].1);
+        if leaving && entering {
+            let sin = e.perp_dot(f);
+            let minor = 2.0 * asin((0.5 * (f - e).length()).min(1.0));
+            let theta = if sin >= 0.0 { minor } else { 2.0 * std::f64::consts::PI - minor };
+            area += 0.5 * (theta - sin);
+        }
+    }
+    area.max(0.0)
+}
+
+/// Signed area of a polygon (positive counter-clockwise), about its first vertex.
+fn shoelace(p: &[glam::DVec2]) -> f64 {
+    let Some(&o) = p.first() else { return 0.0 };
+    0.5 * p.windows(2).skip(1).map(|w| (w[0] - o).perp_dot(w[1] - o)).sum::<f64>()
+}
+
 /// Area of the unit disk inside a convex polygon (either orientation).
 pub fn disk_polygon_area(poly: &[glam::DVec2]) -> f64 {
     let n = poly.len();
@@ -312,6 +384,29 @@ mod tests {
                     assert!((a - disk_rect_area(cx, cy, r, x, x + 1.0, y, y + 1.0)).abs() < 1e-9);
                 }
             }
+        }
+    }
+
+    #[test]
+    fn disk_in_quadrilaterals_as_in_triangles() {
+        use glam::DVec2;
+        // Pixel squares in the unit-disk frame of ellipses large, small and tiny, at every
+        // position around the rim, against the sum over triangles.
+        let mut seed = 0x2545_F491_4F6C_DD1Du64;
+        let mut rnd = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..20000 {
+            let scale = [0.002, 0.05, 0.7, 3.0, 12.0][case % 5];
+            let (l11, l21, l22) = (scale * (0.3 + rnd()), scale * (rnd() - 0.5), scale * (0.3 + rnd()));
+            let (x, y) = ((rnd() - 0.5) * 2.6 / scale, (rnd() - 0.5) * 2.6 / scale);
+            let q: [DVec2; 4] = [(x, y), (x + 1.0, y), (x + 1.0, y + 1.0), (x, y + 1.0)].map(|(u, v)| DVec2::new(l11 * u + l21 * v, l22 * v));
+            let (fast, slow) = (disk_quad_area(&q), disk_polygon_area(&q));
+            // Both within rounding of the pixel's own area (the triangles' sum cancels more).
+            assert!((fast - slow).abs() <= 1e-9 * l11 * l22 + 1e-14, "case {case}: {fast} vs {slow} for {q:?}");
         }
     }
 

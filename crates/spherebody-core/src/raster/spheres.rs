@@ -11,7 +11,7 @@
 //! front become candidates for pass 2 (`edges`).
 
 use super::buffer::{Fragments, TILE};
-use super::coverage::disk_polygon_area;
+use super::coverage::disk_quad_area;
 use super::edges::Candidates;
 use super::ellipse::SphereImage;
 use super::lanes::{depth_test, lane_bits, ray_depths, Simd};
@@ -177,5 +177,5 @@ fn walk(buf: &mut Fragments, img: &SphereImage, fill: Fill, rows: &[RowSpan], y0
 pub(crate) fn ellipse_pixel_area(img: &SphereImage, px: usize, py: usize) -> f64 {
     let (x, y) = (px as f64, py as f64);
     let corners: [DVec2; 4] = [img.to_unit(x, y), img.to_unit(x + 1.0, y), img.to_unit(x + 1.0, y + 1.0), img.to_unit(x, y + 1.0)];
-    (disk_polygon_area(&corners) / (img.l[0] * img.l[2])).clamp(0.0, 1.0)
+    (disk_quad_area(&corners) / (img.l[0] * img.l[2])).clamp(0.0, 1.0)
 }
