@@ -152,7 +152,7 @@ impl SphereImage {
     /// The ray–sphere depth's constants (perspective only).
     pub fn ray_sphere(&self) -> Option<super::lanes::RaySphere> {
         match self.proj {
-            Proj::Persp { fx, fy, cx, cy, k } => Some(super::lanes::RaySphere { fx, fy, cx, cy, c: [self.c.x, self.c.y, self.c.z], k }),
+            Proj::Persp { fx, fy, cx, cy, k } => Some(super::lanes::RaySphere { ifx: 1.0 / fx, ify: 1.0 / fy, cx, cy, c: [self.c.x, self.c.y, self.c.z], k }),
             Proj::Ortho { .. } => None,
         }
     }

@@ -87,13 +87,14 @@ impl DiskTile {
     }
 }
 
-/// A sphere in perspective for the ray–sphere depth: camera fx, fy, cx, cy, the centre in the
-/// camera frame and k = |c|² − r². Along the ray D = ((u − cx)/fx, (v − cy)/fy, 1) the
-/// visible surface is at depth (D·c − √((D·c)² − |D|² k)) / |D|².
+/// A sphere in perspective for the ray–sphere depth: the camera's 1/fx, 1/fy, cx, cy, the
+/// centre in the camera frame and k = |c|² − r². Along the ray D = ((u − cx)/fx, (v − cy)/fy,
+/// 1), with b = D·c, the visible surface is at depth (b − √(b² − |D|² k)) / |D|², computed as
+/// k / (b + √(b² − |D|² k)) (the same number, without the cancellation).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct RaySphere {
-    pub fx: f64,
-    pub fy: f64,
+    pub ifx: f64,
+    pub ify: f64,
     pub cx: f64,
     pub cy: f64,
     pub c: [f64; 3],
@@ -103,10 +104,10 @@ pub(crate) struct RaySphere {
 impl RaySphere {
     #[inline(always)]
     fn depth(&self, u: f64, v: f64) -> f64 {
-        let (dx, dy) = ((u - self.cx) / self.fx, (v - self.cy) / self.fy);
+        let (dx, dy) = ((u - self.cx) * self.ifx, (v - self.cy) * self.ify);
         let b = dx * self.c[0] + dy * self.c[1] + self.c[2];
         let dd = dx * dx + dy * dy + 1.0;
-        (b - (b * b - dd * self.k).max(0.0).sqrt()) / dd
+        self.k / (b + (b * b - dd * self.k).max(0.0).sqrt())
     }
 }
 
@@ -328,15 +329,15 @@ mod avx2 {
     #[inline]
     #[target_feature(enable = "avx2")]
     pub(super) unsafe fn ray_depths(s: &RaySphere, px0: usize, py: usize) -> [f32; 8] {
-        let dy = (py as f64 + 0.5 - s.cy) / s.fy;
+        let dy = (py as f64 + 0.5 - s.cy) * s.ify;
         let (dy_c, dy2) = (_mm256_set1_pd(dy * s.c[1]), _mm256_set1_pd(dy * dy));
         let half = |first: f64| {
             let u = _mm256_add_pd(_mm256_set1_pd(first), _mm256_setr_pd(0.5, 1.5, 2.5, 3.5));
-            let dx = _mm256_div_pd(_mm256_sub_pd(u, _mm256_set1_pd(s.cx)), _mm256_set1_pd(s.fx));
+            let dx = _mm256_mul_pd(_mm256_sub_pd(u, _mm256_set1_pd(s.cx)), _mm256_set1_pd(s.ifx));
             let b = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, _mm256_set1_pd(s.c[0])), dy_c), _mm256_set1_pd(s.c[2]));
             let dd = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), dy2), _mm256_set1_pd(1.0));
             let h = _mm256_sqrt_pd(_mm256_max_pd(_mm256_sub_pd(_mm256_mul_pd(b, b), _mm256_mul_pd(dd, _mm256_set1_pd(s.k))), _mm256_setzero_pd()));
-            _mm256_cvtpd_ps(_mm256_div_pd(_mm256_sub_pd(b, h), dd))
+            _mm256_cvtpd_ps(_mm256_div_pd(_mm256_set1_pd(s.k), _mm256_add_pd(b, h)))
         };
         let mut z = [0.0f32; 8];
         _mm_storeu_ps(z.as_mut_ptr(), half(px0 as f64));
