@@ -89,8 +89,8 @@ impl DiskTile {
 
 /// A sphere in perspective for the ray–sphere depth: the camera's 1/fx, 1/fy, cx, cy, the
 /// centre in the camera frame and k = |c|² − r². Along the ray D = ((u − cx)/fx, (v − cy)/fy,
-/// 1), with b = D·c, the visible surface is at depth (b − √(b² − |D|² k)) / |D|², computed as
-/// k / (b + √(b² − |D|² k)) (the same number, without the cancellation).
+/// 1), with b = D·c, the visible surface is at depth (b − √(b² − |D|² k)) / |D|² (a ray that
+/// misses gets b / |D|², its point nearest the centre: an edge pixel's depth near the rim).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct RaySphere {
     pub ifx: f64,
@@ -107,7 +107,7 @@ impl RaySphere {
         let (dx, dy) = ((u - self.cx) * self.ifx, (v - self.cy) * self.ify);
         let b = dx * self.c[0] + dy * self.c[1] + self.c[2];
         let dd = dx * dx + dy * dy + 1.0;
-        self.k / (b + (b * b - dd * self.k).max(0.0).sqrt())
+        (b - (b * b - dd * self.k).max(0.0).sqrt()) / dd
     }
 }
 
@@ -337,7 +337,7 @@ mod avx2 {
             let b = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, _mm256_set1_pd(s.c[0])), dy_c), _mm256_set1_pd(s.c[2]));
             let dd = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), dy2), _mm256_set1_pd(1.0));
             let h = _mm256_sqrt_pd(_mm256_max_pd(_mm256_sub_pd(_mm256_mul_pd(b, b), _mm256_mul_pd(dd, _mm256_set1_pd(s.k))), _mm256_setzero_pd()));
-            _mm256_cvtpd_ps(_mm256_div_pd(_mm256_set1_pd(s.k), _mm256_add_pd(b, h)))
+            _mm256_cvtpd_ps(_mm256_div_pd(_mm256_sub_pd(b, h), dd))
         };
         let mut z = [0.0f32; 8];
         _mm_storeu_ps(z.as_mut_ptr(), half(px0 as f64));

@@ -124,9 +124,14 @@ pub struct Renderer {
     sphere_scratch: SphereScratch,
     candidates: edges::Candidates,
     poly: PolygonScratch,
+    /// The spheres' images, from the nearest front point to the farthest (the drawing order,
+    /// kept in memory order so that drawing walks them in sequence).
     images: Vec<SphereImage>,
     /// Input index of each image.
     sphere_of: Vec<usize>,
+    /// Scratch for that ordering: (front depth, image), and the images and indices before.
+    by_depth: Vec<(f64, u32)>,
+    unsorted: (Vec<SphereImage>, Vec<usize>),
     projected: Vec<ProjectedPolygon>,
     /// By rank: the item and its base colour.
     items: Vec<(Item, [f64; 3])>,
@@ -135,8 +140,6 @@ pub struct Renderer {
     /// Rank of each image, and of each projected polygon.
     image_rank: Vec<u32>,
     polygon_rank: Vec<u32>,
-    /// Images from the nearest front point to the farthest.
-    near_first: Vec<u32>,
     /// Depth range of the scene, for depth cueing.
     depth_range: (f64, f64),
     /// Only the portable code (the tests compare it with the AVX2 forms).
@@ -208,6 +211,17 @@ impl Renderer {
                 }
             }
         }
+        self.by_depth.clear();
+        self.by_depth.extend(self.images.iter().enumerate().map(|(i, s)| (s.c.z - s.r, i as u32)));
+        self.by_depth.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        std::mem::swap(&mut self.images, &mut self.unsorted.0);
+        std::mem::swap(&mut self.sphere_of, &mut self.unsorted.1);
+        self.images.clear();
+        self.sphere_of.clear();
+        for &(_, i) in &self.by_depth {
+            self.images.push(self.unsorted.0[i as usize]);
+            self.sphere_of.push(self.unsorted.1[i as usize]);
+        }
         let [r, g, b] = style.background;
         let contrast = if 0.3 * r + 0.59 * g + 0.11 * b > 0.5 { [0.0; 3] } else { [1.0; 3] };
         let body = style.body_color.unwrap_or(contrast);
@@ -225,13 +239,6 @@ impl Renderer {
             self.image_rank[i] = rank as u32;
             self.items.push((Item::Sphere { image: i }, color[i]));
         }
-        self.near_first.clear();
-        self.near_first.extend(0..self.images.len() as u32);
-        let images = &self.images;
-        self.near_first.sort_unstable_by(|&a, &b| {
-            let (a, b) = (&images[a as usize], &images[b as usize]);
-            (a.c.z - a.r).total_cmp(&(b.c.z - b.r))
-        });
         self.part_of_rank.clear();
         self.part_of_rank.extend(order.iter().map(|&(_, i)| scene.parts.map_or(i as u32, |p| p[self.sphere_of[i]])));
         self.projected.clear();
@@ -311,8 +318,7 @@ impl Renderer {
         // the order).
         self.candidates.clear();
         let simd = self.simd;
-        for (slot, &i) in self.near_first.iter().enumerate() {
-            let (img, rank) = (&self.images[i as usize], self.image_rank[i as usize]);
+        for (slot, (img, &rank)) in self.images.iter().zip(&self.image_rank).enumerate() {
             if img.is_orthographic() {
                 disks::draw_covered(&mut self.frags, img, rank, fill, simd, &mut self.candidates, slot);
             } else {
@@ -323,8 +329,8 @@ impl Renderer {
             polygons::draw(&mut self.frags, cam, p, rank, mode == Mode::Disks, fill == Fill::Antialiased, &mut self.poly);
         }
         if fill == Fill::Antialiased {
-            for (slot, &i) in self.near_first.iter().enumerate() {
-                edges::draw(&mut self.frags, &self.images[i as usize], self.image_rank[i as usize], &mut self.candidates, slot);
+            for (slot, (img, &rank)) in self.images.iter().zip(&self.image_rank).enumerate() {
+                edges::draw(&mut self.frags, img, rank, &mut self.candidates, slot);
             }
         }
         resolve::resolve(self, cam, mode, style, out);
