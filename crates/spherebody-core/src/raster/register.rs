@@ -174,18 +174,14 @@ pub fn register_dlt(world: &[DVec3], pixels: &[DVec2], width: usize, height: usi
     let rotation = [rot.row(0).to_array(), rot.row(1).to_array(), rot.row(2).to_array()];
     let translation = [x[7], x[8], x[9]];
     let camera = Camera::from_matrices(width, height, intrinsics, rotation, translation, None)?;
-    let errors: Vec<f64> = world
-        .iter()
-        .zip(pixels)
-        .map(|(p, q)| {
-            let c = camera.camera_from_world.transform_point3(*p);
-            if c.z <= 0.0 {
-                f64::INFINITY
-            } else {
-                camera.project(c).distance(*q)
-            }
-        })
-        .collect();
+    let errors: Vec<f64> = world.iter().zip(pixels).map(|(p, q)| {
+        let c = camera.camera_from_world.transform_point3(*p);
+        if c.z <= 0.0 {
+            f64::INFINITY
+        } else {
+            camera.project(c).distance(*q)
+        }
+    }).collect();
     if errors.iter().any(|e| !e.is_finite()) {
         return Err(Error::value("registration: some points fall behind the registered camera; check the correspondences"));
     }
@@ -291,8 +287,7 @@ mod tests {
     fn a_known_camera_is_recovered_from_its_own_projections() {
         let truth = Camera::from_matrices(640, 480, [800.0, 780.0, 330.0, 235.0], [[0.0, 1.0, 0.0], [0.0, 0.0, -1.0], [-1.0, 0.0, 0.0]], [0.1, 0.9, 3.0], None).unwrap();
         // A non-planar set: the corners of a 1 × 0.6 × 1.8 m box and its centre's offsets.
-        let world: Vec<DVec3> =
-            (0..8).map(|i| DVec3::new((i & 1) as f64, 0.6 * ((i >> 1) & 1) as f64 - 0.3, 1.8 * ((i >> 2) & 1) as f64)).chain([DVec3::new(0.4, 0.1, 0.9), DVec3::new(0.2, -0.2, 1.3)]).collect();
+        let world: Vec<DVec3> = (0..8).map(|i| DVec3::new((i & 1) as f64, 0.6 * ((i >> 1) & 1) as f64 - 0.3, 1.8 * ((i >> 2) & 1) as f64)).chain([DVec3::new(0.4, 0.1, 0.9), DVec3::new(0.2, -0.2, 1.3)]).collect();
         let pixels: Vec<DVec2> = world.iter().map(|p| truth.project(truth.camera_from_world.transform_point3(*p))).collect();
         let r = register_dlt(&world, &pixels, 640, 480).unwrap();
         for (a, b) in r.intrinsics.iter().zip([800.0, 780.0, 330.0, 235.0]) {

@@ -2,8 +2,8 @@
 //! perspective) or the outline's polylines, back to front, each stroked in its depth-cued
 //! colour over the background — the same picture as the raster, as vectors.
 
-use super::camera::Camera;
 use super::{Mode, Renderer, Scene, Style};
+use super::camera::Camera;
 use std::fmt::Write;
 
 fn rgb(style: &Style, c: [f64; 3], level: f64) -> String {
