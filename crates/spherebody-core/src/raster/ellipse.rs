@@ -109,12 +109,13 @@ impl SphereImage {
         Some((self.center.x + (-b - root) * self.inv_e0, self.center.x + (-b + root) * self.inv_e0))
     }
 
-    /// The horizontal extent of the image within the strip `v0 ≤ v ≤ v1`.
+    /// The horizontal extent of the image within the strip `v0 ≤ v ≤ v1`, whose boundary
+    /// chords (`chord(v0)`, `chord(v1)`) are given.
     #[inline]
-    pub fn strip_extent(&self, v0: f64, v1: f64) -> Option<(f64, f64)> {
+    pub fn strip_extent(&self, v0: f64, v1: f64, top: Option<(f64, f64)>, bottom: Option<(f64, f64)>) -> Option<(f64, f64)> {
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for v in [v0, v1] {
-            if let Some((a, b)) = self.chord(v) {
+        for chord in [top, bottom] {
+            if let Some((a, b)) = chord {
                 lo = lo.min(a);
                 hi = hi.max(b);
             }

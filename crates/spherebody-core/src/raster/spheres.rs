@@ -39,6 +39,8 @@ struct RowSpan {
 #[derive(Default)]
 pub(crate) struct SphereScratch {
     rows: Vec<RowSpan>,
+    /// The image's chords at the row boundaries y0, y0 + 1, … (anti-aliased modes).
+    chords: Vec<Option<(f64, f64)>>,
 }
 
 /// Pixel index range [a, b) of centres px + ½ within [l, r], clipped to [x0, x1).
@@ -53,17 +55,20 @@ fn centre_span(l: f64, r: f64, x0: usize, x1: usize) -> (usize, usize) {
     }
 }
 
+/// Row py's span: from the chord through its pixel centres, or with anti-aliasing from the
+/// chords at its top and bottom boundaries (`edges`) and the image's leftmost and rightmost
+/// points where they fall inside the row.
 #[inline(always)]
-fn row_span(img: &SphereImage, py: usize, x0: usize, x1: usize, antialiased: bool) -> RowSpan {
-    if !antialiased {
+fn row_span(img: &SphereImage, py: usize, x0: usize, x1: usize, edges: Option<[Option<(f64, f64)>; 2]>) -> RowSpan {
+    let Some([chord_top, chord_bottom]) = edges else {
         let Some((l, r)) = img.chord(py as f64 + 0.5) else {
             return RowSpan::default();
         };
         let (a, b) = centre_span(l, r, x0, x1);
         return RowSpan { ca: a, cb: b, fa: a, fb: b };
-    }
+    };
     let (top, bottom) = (py as f64, py as f64 + 1.0);
-    let Some((lo, hi)) = img.strip_extent(top, bottom) else {
+    let Some((lo, hi)) = img.strip_extent(top, bottom, chord_top, chord_bottom) else {
         return RowSpan::default();
     };
     let ca = (lo.floor().max(x0 as f64)) as usize;
@@ -72,7 +77,7 @@ fn row_span(img: &SphereImage, py: usize, x0: usize, x1: usize, antialiased: boo
         return RowSpan::default();
     }
     // Fully covered squares: inside both boundary chords.
-    let (fa, fb) = match (img.chord(top), img.chord(bottom)) {
+    let (fa, fb) = match (chord_top, chord_bottom) {
         (Some((l0, r0)), Some((l1, r1))) => {
             let a = l0.max(l1).ceil().max(ca as f64);
             let b = (r0.min(r1).floor()).min(cb as f64);
@@ -108,7 +113,14 @@ pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fi
     let Some((x0, x1, y0, y1)) = img.pixel_box(buf.width, buf.height) else { return };
     let aa = fill == Fill::Antialiased;
     s.rows.clear();
-    s.rows.extend((y0..y1).map(|py| row_span(img, py, x0, x1, aa)));
+    if aa {
+        s.chords.clear();
+        s.chords.extend((y0..=y1).map(|y| img.chord(y as f64)));
+        let chords = &s.chords;
+        s.rows.extend((y0..y1).map(|py| row_span(img, py, x0, x1, Some([chords[py - y0], chords[py - y0 + 1]]))));
+    } else {
+        s.rows.extend((y0..y1).map(|py| row_span(img, py, x0, x1, None)));
+    }
     let rows = &s.rows;
     let constant = img.depth(0.0, 0.0, true) as f32;
     let Some(ray) = img.ray_sphere() else { return };
