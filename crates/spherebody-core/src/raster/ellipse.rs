@@ -153,7 +153,7 @@ impl SphereImage {
     /// The ray–sphere depth's constants (perspective only).
     pub fn ray_sphere(&self) -> Option<super::lanes::RaySphere> {
         match self.proj {
-            Proj::Persp { fx, fy, cx, cy, k } => Some(super::lanes::RaySphere { ifx: 1.0 / fx, ify: 1.0 / fy, cx, cy, c: [self.c.x, self.c.y, self.c.z], k }),
+            Proj::Persp { fx, fy, cx, cy, .. } => Some(super::lanes::RaySphere { ifx: (1.0 / fx) as f32, ify: (1.0 / fy) as f32, cx: cx as f32, cy: cy as f32, c: self.c.to_array().map(|v| v as f32), r2: (self.r * self.r) as f32 }),
             Proj::Ortho { .. } => None,
         }
     }

@@ -87,27 +87,38 @@ impl DiskTile {
     }
 }
 
-/// A sphere in perspective for the ray–sphere depth: the camera's 1/fx, 1/fy, cx, cy, the
-/// centre in the camera frame and k = |c|² − r². Along the ray D = ((u − cx)/fx, (v − cy)/fy,
-/// 1), with b = D·c, the visible surface is at depth (b − √(b² − |D|² k)) / |D|² (a ray that
-/// misses gets b / |D|², its point nearest the centre: an edge pixel's depth near the rim).
+/// A sphere in perspective for the ray–sphere depth (f32): the camera's 1/fx, 1/fy, cx, cy,
+/// the centre in the camera frame and r². Along the ray D = ((u − cx)/fx, (v − cy)/fy, 1),
+/// with b = D·c, the visible surface is at depth (b − √(|D|² r² − |D × c|²)) / |D|² (the
+/// discriminant b² − |D|²(|c|² − r²) in Lagrange's form, which does not cancel between two
+/// numbers of the size of |c|²); a ray that misses gets b / |D|², its point nearest the
+/// centre: an edge pixel's depth near the rim.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct RaySphere {
-    pub ifx: f64,
-    pub ify: f64,
-    pub cx: f64,
-    pub cy: f64,
-    pub c: [f64; 3],
-    pub k: f64,
+    pub ifx: f32,
+    pub ify: f32,
+    pub cx: f32,
+    pub cy: f32,
+    pub c: [f32; 3],
+    pub r2: f32,
 }
 
 impl RaySphere {
+    /// The terms of row v shared by its pixels: b − dx c₀, |D|² − dx², (D × c)ₓ², dy c₀.
     #[inline(always)]
-    fn depth(&self, u: f64, v: f64) -> f64 {
-        let (dx, dy) = ((u - self.cx) * self.ifx, (v - self.cy) * self.ify);
-        let b = dx * self.c[0] + dy * self.c[1] + self.c[2];
-        let dd = dx * dx + dy * dy + 1.0;
-        (b - (b * b - dd * self.k).max(0.0).sqrt()) / dd
+    fn row(&self, v: f32) -> (f32, f32, f32, f32) {
+        let dy = (v - self.cy) * self.ify;
+        let x = dy * self.c[2] - self.c[1];
+        (dy * self.c[1] + self.c[2], dy * dy + 1.0, x * x, dy * self.c[0])
+    }
+
+    #[inline(always)]
+    fn depth(&self, u: f32, (b0, dd0, x2, dyc0): (f32, f32, f32, f32)) -> f32 {
+        let dx = (u - self.cx) * self.ifx;
+        let (b, dd) = (dx * self.c[0] + b0, dx * dx + dd0);
+        let (y, z) = (self.c[0] - dx * self.c[2], dx * self.c[1] - dyc0);
+        let h = (dd * self.r2 - ((x2 + y * y) + z * z)).max(0.0).sqrt();
+        (b - h) / dd
     }
 }
 
@@ -120,8 +131,8 @@ pub(crate) fn ray_depths(simd: Simd, s: &RaySphere, px0: usize, py: usize) -> [f
         return unsafe { avx2::ray_depths(s, px0, py) };
     }
     let _ = simd;
-    let v = py as f64 + 0.5;
-    std::array::from_fn(|l| s.depth((px0 + l) as f64 + 0.5, v) as f32)
+    let row = s.row(py as f32 + 0.5);
+    std::array::from_fn(|l| s.depth((px0 + l) as f32 + 0.5, row))
 }
 
 /// The lanes [a, b) as bits.
@@ -329,20 +340,20 @@ mod avx2 {
     #[inline]
     #[target_feature(enable = "avx2")]
     pub(super) unsafe fn ray_depths(s: &RaySphere, px0: usize, py: usize) -> [f32; 8] {
-        let dy = (py as f64 + 0.5 - s.cy) * s.ify;
-        let (dy_c, dy2) = (_mm256_set1_pd(dy * s.c[1]), _mm256_set1_pd(dy * dy));
-        let half = |first: f64| {
-            let u = _mm256_add_pd(_mm256_set1_pd(first), _mm256_setr_pd(0.5, 1.5, 2.5, 3.5));
-            let dx = _mm256_mul_pd(_mm256_sub_pd(u, _mm256_set1_pd(s.cx)), _mm256_set1_pd(s.ifx));
-            let b = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, _mm256_set1_pd(s.c[0])), dy_c), _mm256_set1_pd(s.c[2]));
-            let dd = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), dy2), _mm256_set1_pd(1.0));
-            let h = _mm256_sqrt_pd(_mm256_max_pd(_mm256_sub_pd(_mm256_mul_pd(b, b), _mm256_mul_pd(dd, _mm256_set1_pd(s.k))), _mm256_setzero_pd()));
-            _mm256_cvtpd_ps(_mm256_div_pd(_mm256_sub_pd(b, h), dd))
-        };
-        let mut z = [0.0f32; 8];
-        _mm_storeu_ps(z.as_mut_ptr(), half(px0 as f64));
-        _mm_storeu_ps(z.as_mut_ptr().add(4), half(px0 as f64 + 4.0));
-        z
+        // As `RaySphere::depth`, operation for operation.
+        let (b0, dd0, x2, dyc0) = s.row(py as f32 + 0.5);
+        let set = _mm256_set1_ps;
+        let u = _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(px0 as i32), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7))), set(0.5));
+        let dx = _mm256_mul_ps(_mm256_sub_ps(u, set(s.cx)), set(s.ifx));
+        let b = _mm256_add_ps(_mm256_mul_ps(dx, set(s.c[0])), set(b0));
+        let dd = _mm256_add_ps(_mm256_mul_ps(dx, dx), set(dd0));
+        let y = _mm256_sub_ps(set(s.c[0]), _mm256_mul_ps(dx, set(s.c[2])));
+        let z = _mm256_sub_ps(_mm256_mul_ps(dx, set(s.c[1])), set(dyc0));
+        let cross = _mm256_add_ps(_mm256_add_ps(set(x2), _mm256_mul_ps(y, y)), _mm256_mul_ps(z, z));
+        let h = _mm256_sqrt_ps(_mm256_max_ps(_mm256_sub_ps(_mm256_mul_ps(dd, set(s.r2)), cross), _mm256_setzero_ps()));
+        let mut out = [0.0f32; 8];
+        _mm256_storeu_ps(out.as_mut_ptr(), _mm256_div_ps(_mm256_sub_ps(b, h), dd));
+        out
     }
 
     #[inline]
