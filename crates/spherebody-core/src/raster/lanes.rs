@@ -434,26 +434,38 @@ mod avx2 {
     #[allow(clippy::too_many_arguments)]
     pub(super) unsafe fn shaded_pixels(p: &Palette, sh: &Shading, depth: &[f32; 8], ranks: &[u32; 8], px0: usize, py: usize, out: &mut [u8]) {
         let k = _mm256_loadu_si256(ranks.as_ptr() as *const __m256i);
-        let gather = |table: &[f32]| _mm256_i32gather_ps::<4>(table.as_ptr(), k);
+        // One rank over the lanes (inside a sphere's image): its terms broadcast, and only
+        // its kind of term computed; otherwise gathered, all kinds computed and chosen per lane.
+        let first = ranks[0] as usize;
+        let uniform = ranks.iter().all(|&r| r as usize == first);
+        let gather = |table: &[f32]| if uniform { _mm256_set1_ps(table[first]) } else { _mm256_i32gather_ps::<4>(table.as_ptr(), k) };
         let (zero, one) = (_mm256_setzero_ps(), _mm256_set1_ps(1.0));
-        // Lambert on an orthographic sphere, on a sphere in perspective, and the flat term;
-        // chosen per lane.
+        let (ortho_kind, persp_kind) = (sh.inv_r[first] > 0.0, sh.inv_r[first] <= 0.0 && sh.inv_radius[first] > 0.0);
+        let (need_ortho, need_persp) = (!uniform || ortho_kind, !uniform || persp_kind);
         let u = _mm256_add_ps(_mm256_set1_ps(px0 as f32), _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)), _mm256_set1_ps(0.5)));
         let v = _mm256_set1_ps(py as f32 + 0.5);
         let z = _mm256_loadu_ps(depth.as_ptr());
         let inv_r = gather(&sh.inv_r);
-        let nx = _mm256_mul_ps(_mm256_sub_ps(u, gather(&sh.cx)), inv_r);
-        let ny = _mm256_mul_ps(_mm256_sub_ps(v, gather(&sh.cy)), inv_r);
-        let s = _mm256_add_ps(_mm256_mul_ps(nx, nx), _mm256_mul_ps(ny, ny));
-        let t = _mm256_sqrt_ps(_mm256_max_ps(s, one));
-        let ortho = [_mm256_div_ps(nx, t), _mm256_div_ps(ny, t), _mm256_xor_ps(_mm256_set1_ps(-0.0), _mm256_sqrt_ps(_mm256_sub_ps(one, _mm256_min_ps(s, one))))];
-        let [fx, fy, ccx, ccy] = sh.camera;
+        let ortho = if need_ortho {
+            let nx = _mm256_mul_ps(_mm256_sub_ps(u, gather(&sh.cx)), inv_r);
+            let ny = _mm256_mul_ps(_mm256_sub_ps(v, gather(&sh.cy)), inv_r);
+            let s = _mm256_add_ps(_mm256_mul_ps(nx, nx), _mm256_mul_ps(ny, ny));
+            let t = _mm256_sqrt_ps(_mm256_max_ps(s, one));
+            [_mm256_div_ps(nx, t), _mm256_div_ps(ny, t), _mm256_xor_ps(_mm256_set1_ps(-0.0), _mm256_sqrt_ps(_mm256_sub_ps(one, _mm256_min_ps(s, one))))]
+        } else {
+            [zero; 3]
+        };
         let ir = gather(&sh.inv_radius);
-        let px = _mm256_mul_ps(_mm256_sub_ps(_mm256_mul_ps(z, _mm256_div_ps(_mm256_sub_ps(u, _mm256_set1_ps(ccx)), _mm256_set1_ps(fx))), gather(&sh.centre[0])), ir);
-        let py_ = _mm256_mul_ps(_mm256_sub_ps(_mm256_mul_ps(z, _mm256_div_ps(_mm256_sub_ps(v, _mm256_set1_ps(ccy)), _mm256_set1_ps(fy))), gather(&sh.centre[1])), ir);
-        let pz = _mm256_mul_ps(_mm256_sub_ps(z, gather(&sh.centre[2])), ir);
-        let len = _mm256_max_ps(_mm256_sqrt_ps(_mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(px, px), _mm256_mul_ps(py_, py_)), _mm256_mul_ps(pz, pz))), _mm256_set1_ps(1e-6));
-        let persp = [_mm256_div_ps(px, len), _mm256_div_ps(py_, len), _mm256_div_ps(pz, len)];
+        let persp = if need_persp {
+            let [fx, fy, ccx, ccy] = sh.camera;
+            let px = _mm256_mul_ps(_mm256_sub_ps(_mm256_mul_ps(z, _mm256_div_ps(_mm256_sub_ps(u, _mm256_set1_ps(ccx)), _mm256_set1_ps(fx))), gather(&sh.centre[0])), ir);
+            let py_ = _mm256_mul_ps(_mm256_sub_ps(_mm256_mul_ps(z, _mm256_div_ps(_mm256_sub_ps(v, _mm256_set1_ps(ccy)), _mm256_set1_ps(fy))), gather(&sh.centre[1])), ir);
+            let pz = _mm256_mul_ps(_mm256_sub_ps(z, gather(&sh.centre[2])), ir);
+            let len = _mm256_max_ps(_mm256_sqrt_ps(_mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(px, px), _mm256_mul_ps(py_, py_)), _mm256_mul_ps(pz, pz))), _mm256_set1_ps(1e-6));
+            [_mm256_div_ps(px, len), _mm256_div_ps(py_, len), _mm256_div_ps(pz, len)]
+        } else {
+            [zero; 3]
+        };
         let is_ortho = _mm256_cmp_ps::<_CMP_GT_OQ>(inv_r, zero);
         let n: [__m256; 3] = std::array::from_fn(|a| _mm256_blendv_ps(persp[a], ortho[a], is_ortho));
         let [lx, ly, lz] = sh.light;
