@@ -114,11 +114,9 @@ impl SphereImage {
     #[inline]
     pub fn strip_extent(&self, v0: f64, v1: f64, top: Option<(f64, f64)>, bottom: Option<(f64, f64)>) -> Option<(f64, f64)> {
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for chord in [top, bottom] {
-            if let Some((a, b)) = chord {
-                lo = lo.min(a);
-                hi = hi.max(b);
-            }
+        for (a, b) in [top, bottom].into_iter().flatten() {
+            lo = lo.min(a);
+            hi = hi.max(b);
         }
         let (vl, vr) = (self.center.y - self.extreme_dv, self.center.y + self.extreme_dv);
         if (v0..=v1).contains(&vl) {

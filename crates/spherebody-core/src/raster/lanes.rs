@@ -239,6 +239,11 @@ pub(crate) struct Shading {
 }
 
 impl Shading {
+    /// Whether every table has (at least) `n` ranks.
+    pub fn covers(&self, n: usize) -> bool {
+        [&self.cx, &self.cy, &self.inv_r, &self.centre[0], &self.centre[1], &self.centre[2], &self.inv_radius, &self.flat].iter().all(|t| t.len() >= n)
+    }
+
     /// 0.25 + 0.75 max(n · light, 0) at pixel (u, v) (centres, f32) and depth z for rank `k`.
     #[inline(always)]
     pub fn lambert(&self, k: usize, u: f32, v: f32, z: f32) -> f32 {
@@ -303,24 +308,41 @@ pub(crate) fn plain_pixels(simd: Simd, p: &Palette, depth: &[f32; TILE], ranks: 
     }
 }
 
-/// RGBA8 of eight pixels of a tile row that are not all plain, where the lanes can do it:
-/// empty pixels (the background), plain ones (as `plain_pixels`) and those with one partial
-/// fragment (composited over the opaque fragment or the background, as the general rule in
-/// `resolve` does). Returns the lanes left for that rule (several partial fragments; every
-/// lane with one in the portable form).
+/// RGBA8 of the eight pixels of row `py` from column `px0` when they are not all plain,
+/// where the lanes can do it: empty pixels (the background), plain ones (as `plain_pixels`,
+/// or `shaded_pixels` with `shading`) and those with one partial fragment (composited over
+/// the opaque fragment or the background, as the general rule in `resolve` does). Returns
+/// the lanes left for that rule (several partial fragments; every lane with one in the
+/// portable form).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn edge_pixels(simd: Simd, p: &Palette, depth: &[f32; TILE], ranks: &[u32; TILE], slots: &[u32; TILE], pool: &[Partials], bg: [f32; 3], bg_px: [u8; 4], out: &mut [u8]) -> u32 {
+pub(crate) fn edge_pixels(
+    simd: Simd,
+    p: &Palette,
+    shading: Option<&Shading>,
+    depth: &[f32; TILE],
+    ranks: &[u32; TILE],
+    slots: &[u32; TILE],
+    pool: &[Partials],
+    bg: [f32; 3],
+    bg_px: [u8; 4],
+    (px0, py): (usize, usize),
+    out: &mut [u8],
+) -> u32 {
+    let n = p.red.len();
     #[cfg(target_arch = "x86_64")]
-    if simd.avx2 && !p.red.is_empty() && p.green.len() == p.red.len() && p.blue.len() == p.red.len() && slots.iter().all(|&s| (s as usize) <= pool.len()) {
-        // SAFETY: AVX2 is present; every slot indexes the pool (checked just above) and the
-        // ranks are clamped to the palette's length there; `out` holds 32 bytes (the slice
-        // index below panics otherwise).
-        return unsafe { avx2::edge_pixels(p, depth, ranks, slots, pool, bg, bg_px, &mut out[..4 * TILE]) };
+    if simd.avx2 && n > 0 && p.green.len() == n && p.blue.len() == n && shading.is_none_or(|s| s.covers(n)) && slots.iter().all(|&s| (s as usize) <= pool.len()) {
+        // SAFETY: AVX2 is present; every slot indexes the pool and every table has the
+        // palette's length (checked just above), and the ranks are clamped to it there; `out`
+        // holds 32 bytes (the slice index below panics otherwise).
+        return unsafe { avx2::edge_pixels(p, shading, depth, ranks, slots, pool, bg, bg_px, (px0, py), &mut out[..4 * TILE]) };
     }
-    let _ = (simd, bg);
-    let plain = ranks.map(|k| if k == NO_RANK { 0 } else { k });
-    plain_pixels(simd, p, depth, &plain, out);
+    let _ = bg;
+    let plain = ranks.map(|k| if k == NO_RANK || k as usize >= n { 0 } else { k });
+    match shading {
+        None => plain_pixels(simd, p, depth, &plain, out),
+        Some(sh) => shaded_pixels(simd, p, sh, depth, &plain, px0, py, out),
+    }
     let mut rest = 0;
     for l in 0..TILE {
         if slots[l] != 0 {
@@ -434,17 +456,30 @@ mod avx2 {
     #[allow(clippy::too_many_arguments)]
     pub(super) unsafe fn shaded_pixels(p: &Palette, sh: &Shading, depth: &[f32; 8], ranks: &[u32; 8], px0: usize, py: usize, out: &mut [u8]) {
         let k = _mm256_loadu_si256(ranks.as_ptr() as *const __m256i);
-        // One rank over the lanes (inside a sphere's image): its terms broadcast, and only
-        // its kind of term computed; otherwise gathered, all kinds computed and chosen per lane.
         let first = ranks[0] as usize;
-        let uniform = ranks.iter().all(|&r| r as usize == first);
-        let gather = |table: &[f32]| if uniform { _mm256_set1_ps(table[first]) } else { _mm256_i32gather_ps::<4>(table.as_ptr(), k) };
+        let uniform = ranks.iter().all(|&r| r as usize == first).then_some(first);
+        let lit = lit(p, sh, k, uniform, _mm256_loadu_ps(depth.as_ptr()), px0, py);
+        store_rgba(out, k, p, lit);
+    }
+
+    /// The shaded mode's factor per lane, as the scalar rule: Lambert (`Shading::lambert`) ·
+    /// (0.6 + 0.4 cue) for ranks `k` (in the tables) at depths `z`, pixels px0 + lane of row py.
+    /// With `uniform` (one rank over the lanes) its terms are broadcast and only its kind of
+    /// normal computed; otherwise gathered, every kind computed and chosen per lane.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    unsafe fn lit(p: &Palette, sh: &Shading, k: __m256i, uniform: Option<usize>, z: __m256, px0: usize, py: usize) -> __m256 {
+        let gather = |table: &[f32]| match uniform {
+            Some(r) => _mm256_set1_ps(table[r]),
+            None => _mm256_i32gather_ps::<4>(table.as_ptr(), k),
+        };
         let (zero, one) = (_mm256_setzero_ps(), _mm256_set1_ps(1.0));
-        let (ortho_kind, persp_kind) = (sh.inv_r[first] > 0.0, sh.inv_r[first] <= 0.0 && sh.inv_radius[first] > 0.0);
-        let (need_ortho, need_persp) = (!uniform || ortho_kind, !uniform || persp_kind);
+        let (need_ortho, need_persp) = match uniform {
+            Some(r) => (sh.inv_r[r] > 0.0, sh.inv_r[r] <= 0.0 && sh.inv_radius[r] > 0.0),
+            None => (true, true),
+        };
         let u = _mm256_add_ps(_mm256_set1_ps(px0 as f32), _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)), _mm256_set1_ps(0.5)));
         let v = _mm256_set1_ps(py as f32 + 0.5);
-        let z = _mm256_loadu_ps(depth.as_ptr());
         let inv_r = gather(&sh.inv_r);
         let ortho = if need_ortho {
             let nx = _mm256_mul_ps(_mm256_sub_ps(u, gather(&sh.cx)), inv_r);
@@ -473,12 +508,8 @@ mod avx2 {
         let round = _mm256_add_ps(_mm256_set1_ps(0.25), _mm256_mul_ps(_mm256_set1_ps(0.75), _mm256_max_ps(dot, zero)));
         let sphere = _mm256_or_ps(is_ortho, _mm256_cmp_ps::<_CMP_GT_OQ>(ir, zero));
         let lambert = _mm256_blendv_ps(gather(&sh.flat), round, sphere);
-        // The cue, as `Palette::cue`.
-        let t = _mm256_div_ps(_mm256_sub_ps(z, _mm256_set1_ps(p.z_near)), _mm256_set1_ps(p.span));
-        let t = _mm256_min_ps(_mm256_max_ps(t, zero), one);
-        let g = _mm256_add_ps(_mm256_set1_ps(p.near), _mm256_mul_ps(_mm256_set1_ps(p.far - p.near), t));
-        let lit = _mm256_mul_ps(lambert, _mm256_add_ps(_mm256_set1_ps(0.6), _mm256_mul_ps(_mm256_set1_ps(0.4), g)));
-        store_rgba(out, k, p, lit);
+        let g = cue(p, z);
+        _mm256_mul_ps(lambert, _mm256_add_ps(_mm256_set1_ps(0.6), _mm256_mul_ps(_mm256_set1_ps(0.4), g)))
     }
 
     /// Colour · factor per lane to RGBA8, as `as u8` does: clamp to [0, 255], truncate.
@@ -519,7 +550,18 @@ mod avx2 {
     #[inline]
     #[target_feature(enable = "avx2")]
     #[allow(clippy::too_many_arguments)]
-    pub(super) unsafe fn edge_pixels(p: &Palette, depth: &[f32; 8], ranks: &[u32; 8], slots: &[u32; 8], pool: &[Partials], bg: [f32; 3], bg_px: [u8; 4], out: &mut [u8]) -> u32 {
+    pub(super) unsafe fn edge_pixels(
+        p: &Palette,
+        sh: Option<&Shading>,
+        depth: &[f32; 8],
+        ranks: &[u32; 8],
+        slots: &[u32; 8],
+        pool: &[Partials],
+        bg: [f32; 3],
+        bg_px: [u8; 4],
+        (px0, py): (usize, usize),
+        out: &mut [u8],
+    ) -> u32 {
         let (zero, ones, flip) = (_mm256_setzero_si256(), _mm256_set1_epi32(-1), _mm256_set1_epi32(i32::MIN));
         let k = _mm256_loadu_si256(ranks.as_ptr() as *const __m256i);
         let z = _mm256_loadu_ps(depth.as_ptr());
@@ -545,10 +587,15 @@ mod avx2 {
         // The partial fragment's depth back from its ordered bits (`buffer::key_depth`).
         let positive = _mm256_cmpgt_epi32(zero, ordered_p);
         let z_p = _mm256_castsi256_ps(_mm256_blendv_epi8(_mm256_xor_si256(ordered_p, ones), _mm256_andnot_si256(flip, ordered_p), positive));
-        let (g, g_p) = (cue(p, z), cue(p, z_p));
+
         // Ranks in the palette (they all are; the clamp keeps the gathers in bounds whatever).
         let last = _mm256_set1_epi32(p.red.len() as i32 - 1);
         let (k0, kp) = (_mm256_min_epu32(_mm256_andnot_si256(none, k), last), _mm256_min_epu32(_mm256_and_si256(front, rank_p), last));
+        // The colour factors under and over: the cue, or the shaded mode's.
+        let (g, g_p) = match sh {
+            None => (cue(p, z), cue(p, z_p)),
+            Some(sh) => (lit(p, sh, k0, None, z, px0, py), lit(p, sh, kp, None, z_p, px0, py)),
+        };
         let t = _mm256_sub_ps(_mm256_set1_ps(1.0), a);
         let front_ps = _mm256_castsi256_ps(front);
         let channel = |table: &[f32], bg: f32| {

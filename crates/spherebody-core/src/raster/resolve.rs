@@ -118,9 +118,8 @@ pub(super) fn resolve(r: &Renderer, cam: &Camera, mode: Mode, style: &Style, out
             let mut rest = !plain_lanes & ((1 << TILE) - 1);
             match &shading {
                 None if rest == 0 => plain_pixels(simd, &palette, depth, ranks, chunk),
-                None => rest = edge_pixels(simd, &palette, depth, ranks, slots, &f.partials, bg, bg_px, chunk),
-                Some(sh) if plain_lanes != 0 => shaded_pixels(simd, &palette, sh, depth, &ranks.map(|k| if k == NO_RANK { 0 } else { k }), px, py, chunk),
-                Some(_) => {}
+                Some(sh) if rest == 0 => shaded_pixels(simd, &palette, sh, depth, ranks, px, py, chunk),
+                _ => rest = edge_pixels(simd, &palette, shading.as_ref(), depth, ranks, slots, &f.partials, bg, bg_px, (px, py), chunk),
             }
             while rest != 0 {
                 let l = rest.trailing_zeros() as usize;
