@@ -7,6 +7,7 @@
 
 mod buffer;
 pub mod camera;
+mod colour_lanes;
 pub mod coverage;
 mod disks;
 mod edges;

@@ -5,7 +5,7 @@
 
 use super::buffer::{key_depth, key_rank, EMPTY, NO_RANK, PARTIALS, TILE};
 use super::camera::{Camera, Projection};
-use super::lanes::{edge_pixels, plain_pixels, shaded_pixels, Palette, Shading};
+use super::colour_lanes::{edge_pixels, plain_pixels, shaded_pixels, Palette, Shading};
 use super::{Item, Mode, Renderer, Style};
 use glam::DVec3;
 

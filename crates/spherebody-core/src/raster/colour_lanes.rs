@@ -1,0 +1,338 @@
+//! The colour of eight pixels of a tile row at a time, from the depth buffer: plain pixels
+//! (one opaque fragment, no partial one; depth-cued, or shaded by Lambert's law from the
+//! normal at the pixel) and edge pixels with one partial fragment composited over the opaque
+//! one. Each has a portable form and an AVX2 form doing the same IEEE operations in the same
+//! order (no fused multiply–add), so both draw the same bytes (`lanes::Simd` picks the form).
+
+use super::buffer::{Partials, NO_RANK, TILE};
+use super::lanes::Simd;
+
+/// What colours plain pixels: per rank the colour's channels, and the depth cue
+/// g(z) = near + (far − near) · clamp((z − z_near) / span, 0, 1).
+pub(crate) struct Palette {
+    pub red: Vec<f32>,
+    pub green: Vec<f32>,
+    pub blue: Vec<f32>,
+    pub z_near: f32,
+    pub span: f32,
+    pub near: f32,
+    pub far: f32,
+}
+
+impl Palette {
+    #[inline(always)]
+    pub fn cue(&self, z: f32) -> f32 {
+        self.near + (self.far - self.near) * ((z - self.z_near) / self.span).clamp(0.0, 1.0)
+    }
+}
+
+/// What the shaded mode adds: per rank the Lambert term's inputs. Orthographic spheres have
+/// their image's centre and 1 / radius (pixels), the normal at a pixel being
+/// (Δu/r, Δv/r, −√(1 − …)); spheres in perspective their camera-frame centre and 1 / radius,
+/// the normal being that of the surface point at the pixel's depth along its ray; polygons a
+/// constant term in `flat`.
+pub(crate) struct Shading {
+    pub cx: Vec<f32>,
+    pub cy: Vec<f32>,
+    pub inv_r: Vec<f32>,
+    pub centre: [Vec<f32>; 3],
+    pub inv_radius: Vec<f32>,
+    /// Polygons' term; −1 for spheres.
+    pub flat: Vec<f32>,
+    /// Unit vector toward the light, camera frame.
+    pub light: [f32; 3],
+    /// Perspective camera: fx, fy, cx, cy (pixels).
+    pub camera: [f32; 4],
+}
+
+impl Shading {
+    /// Whether every table has (at least) `n` ranks.
+    pub fn covers(&self, n: usize) -> bool {
+        [&self.cx, &self.cy, &self.inv_r, &self.centre[0], &self.centre[1], &self.centre[2], &self.inv_radius, &self.flat].iter().all(|t| t.len() >= n)
+    }
+
+    /// 0.25 + 0.75 max(n · light, 0) at pixel (u, v) (centres, f32) and depth z for rank `k`.
+    #[inline(always)]
+    pub fn lambert(&self, k: usize, u: f32, v: f32, z: f32) -> f32 {
+        let [lx, ly, lz] = self.light;
+        let (nx, ny, nz) = if self.inv_r[k] > 0.0 {
+            let (nx, ny) = ((u - self.cx[k]) * self.inv_r[k], (v - self.cy[k]) * self.inv_r[k]);
+            let s = nx * nx + ny * ny;
+            // Past the rim (an edge pixel wholly covered): the rim's normal.
+            let t = s.max(1.0).sqrt();
+            (nx / t, ny / t, -(1.0 - s.min(1.0)).sqrt())
+        } else if self.inv_radius[k] > 0.0 {
+            let [fx, fy, ccx, ccy] = self.camera;
+            let ir = self.inv_radius[k];
+            let nx = (z * ((u - ccx) / fx) - self.centre[0][k]) * ir;
+            let ny = (z * ((v - ccy) / fy) - self.centre[1][k]) * ir;
+            let nz = (z - self.centre[2][k]) * ir;
+            let t = (nx * nx + ny * ny + nz * nz).sqrt().max(1e-6);
+            (nx / t, ny / t, nz / t)
+        } else {
+            return self.flat[k];
+        };
+        0.25 + 0.75 * (nx * lx + ny * ly + nz * lz).max(0.0)
+    }
+}
+
+/// Shaded RGBA8 of eight plain pixels of row `py` from column `px0`: each channel (colour · Lambert · (0.6 + 0.4 cue) · 255 + ½).
+#[inline(always)]
+pub(crate) fn shaded_pixels(simd: Simd, p: &Palette, shading: &Shading, depth: &[f32; TILE], ranks: &[u32; TILE], px0: usize, py: usize, out: &mut [u8]) {
+    #[cfg(target_arch = "x86_64")]
+    if simd.avx2() && ranks.iter().all(|&k| (k as usize) < p.red.len() && (k as usize) < shading.cx.len()) {
+        // SAFETY: AVX2 is present; every rank indexes the tables (checked just above); `out`
+        // holds 32 bytes (the slice index below panics otherwise).
+        unsafe { avx2::shaded_pixels(p, shading, depth, ranks, px0, py, &mut out[..4 * TILE]) };
+        return;
+    }
+    let _ = simd;
+    let v = py as f32 + 0.5;
+    for l in 0..TILE {
+        let k = ranks[l] as usize;
+        let lit = shading.lambert(k, px0 as f32 + (l as f32 + 0.5), v, depth[l]) * (0.6 + 0.4 * p.cue(depth[l]));
+        let px = [(p.red[k] * lit * 255.0 + 0.5) as u8, (p.green[k] * lit * 255.0 + 0.5) as u8, (p.blue[k] * lit * 255.0 + 0.5) as u8, 255];
+        out[4 * l..4 * l + 4].copy_from_slice(&px);
+    }
+}
+
+/// RGBA8 of eight plain pixels: each channel (colour · cue · 255 + ½) truncated, saturating.
+#[inline(always)]
+pub(crate) fn plain_pixels(simd: Simd, p: &Palette, depth: &[f32; TILE], ranks: &[u32; TILE], out: &mut [u8]) {
+    #[cfg(target_arch = "x86_64")]
+    if simd.avx2() && ranks.iter().all(|&k| (k as usize) < p.red.len()) {
+        // SAFETY: AVX2 is present; every rank indexes the palette (checked just above); `out`
+        // holds 32 bytes (the slice index below panics otherwise).
+        unsafe { avx2::plain_pixels(p, depth, ranks, &mut out[..4 * TILE]) };
+        return;
+    }
+    let _ = simd;
+    for l in 0..TILE {
+        let g = p.cue(depth[l]);
+        let k = ranks[l] as usize;
+        let px = [(p.red[k] * g * 255.0 + 0.5) as u8, (p.green[k] * g * 255.0 + 0.5) as u8, (p.blue[k] * g * 255.0 + 0.5) as u8, 255];
+        out[4 * l..4 * l + 4].copy_from_slice(&px);
+    }
+}
+
+/// RGBA8 of the eight pixels of row `py` from column `px0` when they are not all plain,
+/// where the lanes can do it: empty pixels (the background), plain ones (as `plain_pixels`,
+/// or `shaded_pixels` with `shading`) and those with one partial fragment (composited over
+/// the opaque fragment or the background, as the general rule in `resolve` does). Returns
+/// the lanes left for that rule (several partial fragments; every lane with one in the
+/// portable form).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn edge_pixels(
+    simd: Simd,
+    p: &Palette,
+    shading: Option<&Shading>,
+    depth: &[f32; TILE],
+    ranks: &[u32; TILE],
+    slots: &[u32; TILE],
+    pool: &[Partials],
+    bg: [f32; 3],
+    bg_px: [u8; 4],
+    (px0, py): (usize, usize),
+    out: &mut [u8],
+) -> u32 {
+    let n = p.red.len();
+    #[cfg(target_arch = "x86_64")]
+    if simd.avx2() && n > 0 && p.green.len() == n && p.blue.len() == n && shading.is_none_or(|s| s.covers(n)) && slots.iter().all(|&s| (s as usize) <= pool.len()) {
+        // SAFETY: AVX2 is present; every slot indexes the pool and every table has the
+        // palette's length (checked just above), and the ranks are clamped to it there; `out`
+        // holds 32 bytes (the slice index below panics otherwise).
+        return unsafe { avx2::edge_pixels(p, shading, depth, ranks, slots, pool, bg, bg_px, (px0, py), &mut out[..4 * TILE]) };
+    }
+    let _ = bg;
+    let plain = ranks.map(|k| if k == NO_RANK || k as usize >= n { 0 } else { k });
+    match shading {
+        None => plain_pixels(simd, p, depth, &plain, out),
+        Some(sh) => shaded_pixels(simd, p, sh, depth, &plain, px0, py, out),
+    }
+    let mut rest = 0;
+    for l in 0..TILE {
+        if slots[l] != 0 {
+            rest |= 1 << l;
+        } else if ranks[l] == NO_RANK {
+            out[4 * l..4 * l + 4].copy_from_slice(&bg_px);
+        }
+    }
+    rest
+}
+
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use super::{Palette, Partials, Shading};
+    use std::arch::x86_64::*;
+
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    #[allow(clippy::too_many_arguments)]
+    pub(super) unsafe fn shaded_pixels(p: &Palette, sh: &Shading, depth: &[f32; 8], ranks: &[u32; 8], px0: usize, py: usize, out: &mut [u8]) {
+        let k = _mm256_loadu_si256(ranks.as_ptr() as *const __m256i);
+        let first = ranks[0] as usize;
+        let uniform = ranks.iter().all(|&r| r as usize == first).then_some(first);
+        let lit = lit(p, sh, k, uniform, _mm256_loadu_ps(depth.as_ptr()), px0, py);
+        store_rgba(out, k, p, lit);
+    }
+
+    /// The shaded mode's factor per lane, as the scalar rule: Lambert (`Shading::lambert`) ·
+    /// (0.6 + 0.4 cue) for ranks `k` (in the tables) at depths `z`, pixels px0 + lane of row py.
+    /// With `uniform` (one rank over the lanes) its terms are broadcast and only its kind of
+    /// normal computed; otherwise gathered, every kind computed and chosen per lane.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    unsafe fn lit(p: &Palette, sh: &Shading, k: __m256i, uniform: Option<usize>, z: __m256, px0: usize, py: usize) -> __m256 {
+        let gather = |table: &[f32]| match uniform {
+            Some(r) => _mm256_set1_ps(table[r]),
+            None => _mm256_i32gather_ps::<4>(table.as_ptr(), k),
+        };
+        let (zero, one) = (_mm256_setzero_ps(), _mm256_set1_ps(1.0));
+        let (need_ortho, need_persp) = match uniform {
+            Some(r) => (sh.inv_r[r] > 0.0, sh.inv_r[r] <= 0.0 && sh.inv_radius[r] > 0.0),
+            None => (true, true),
+        };
+        let u = _mm256_add_ps(_mm256_set1_ps(px0 as f32), _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)), _mm256_set1_ps(0.5)));
+        let v = _mm256_set1_ps(py as f32 + 0.5);
+        let inv_r = gather(&sh.inv_r);
+        let ortho = if need_ortho {
+            let nx = _mm256_mul_ps(_mm256_sub_ps(u, gather(&sh.cx)), inv_r);
+            let ny = _mm256_mul_ps(_mm256_sub_ps(v, gather(&sh.cy)), inv_r);
+            let s = _mm256_add_ps(_mm256_mul_ps(nx, nx), _mm256_mul_ps(ny, ny));
+            let t = _mm256_sqrt_ps(_mm256_max_ps(s, one));
+            [_mm256_div_ps(nx, t), _mm256_div_ps(ny, t), _mm256_xor_ps(_mm256_set1_ps(-0.0), _mm256_sqrt_ps(_mm256_sub_ps(one, _mm256_min_ps(s, one))))]
+        } else {
+            [zero; 3]
+        };
+        let ir = gather(&sh.inv_radius);
+        let persp = if need_persp {
+            let [fx, fy, ccx, ccy] = sh.camera;
+            let px = _mm256_mul_ps(_mm256_sub_ps(_mm256_mul_ps(z, _mm256_div_ps(_mm256_sub_ps(u, _mm256_set1_ps(ccx)), _mm256_set1_ps(fx))), gather(&sh.centre[0])), ir);
+            let py_ = _mm256_mul_ps(_mm256_sub_ps(_mm256_mul_ps(z, _mm256_div_ps(_mm256_sub_ps(v, _mm256_set1_ps(ccy)), _mm256_set1_ps(fy))), gather(&sh.centre[1])), ir);
+            let pz = _mm256_mul_ps(_mm256_sub_ps(z, gather(&sh.centre[2])), ir);
+            let len = _mm256_max_ps(_mm256_sqrt_ps(_mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(px, px), _mm256_mul_ps(py_, py_)), _mm256_mul_ps(pz, pz))), _mm256_set1_ps(1e-6));
+            [_mm256_div_ps(px, len), _mm256_div_ps(py_, len), _mm256_div_ps(pz, len)]
+        } else {
+            [zero; 3]
+        };
+        let is_ortho = _mm256_cmp_ps::<_CMP_GT_OQ>(inv_r, zero);
+        let n: [__m256; 3] = std::array::from_fn(|a| _mm256_blendv_ps(persp[a], ortho[a], is_ortho));
+        let [lx, ly, lz] = sh.light;
+        let dot = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(n[0], _mm256_set1_ps(lx)), _mm256_mul_ps(n[1], _mm256_set1_ps(ly))), _mm256_mul_ps(n[2], _mm256_set1_ps(lz)));
+        let round = _mm256_add_ps(_mm256_set1_ps(0.25), _mm256_mul_ps(_mm256_set1_ps(0.75), _mm256_max_ps(dot, zero)));
+        let sphere = _mm256_or_ps(is_ortho, _mm256_cmp_ps::<_CMP_GT_OQ>(ir, zero));
+        let lambert = _mm256_blendv_ps(gather(&sh.flat), round, sphere);
+        let g = cue(p, z);
+        _mm256_mul_ps(lambert, _mm256_add_ps(_mm256_set1_ps(0.6), _mm256_mul_ps(_mm256_set1_ps(0.4), g)))
+    }
+
+    /// Colour · factor per lane to RGBA8, as `as u8` does: clamp to [0, 255], truncate.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    unsafe fn store_rgba(out: &mut [u8], k: __m256i, p: &Palette, factor: __m256) {
+        // One rank over the eight lanes (inside a sphere's image): its colour broadcast, not
+        // gathered.
+        let first = _mm256_cvtsi256_si32(k);
+        let one = _mm256_movemask_epi8(_mm256_cmpeq_epi32(k, _mm256_set1_epi32(first))) == -1;
+        let channel = |table: &[f32]| {
+            let c = if one { _mm256_set1_ps(table[first as u32 as usize]) } else { _mm256_i32gather_ps::<4>(table.as_ptr(), k) };
+            let v = _mm256_add_ps(_mm256_mul_ps(_mm256_mul_ps(c, factor), _mm256_set1_ps(255.0)), _mm256_set1_ps(0.5));
+            _mm256_cvttps_epi32(_mm256_min_ps(_mm256_max_ps(v, _mm256_setzero_ps()), _mm256_set1_ps(255.0)))
+        };
+        let (r, g, b) = (channel(&p.red), channel(&p.green), channel(&p.blue));
+        let px = _mm256_or_si256(_mm256_or_si256(r, _mm256_slli_epi32::<8>(g)), _mm256_or_si256(_mm256_slli_epi32::<16>(b), _mm256_set1_epi32(0xff00_0000u32 as i32)));
+        _mm256_storeu_si256(out.as_mut_ptr() as *mut __m256i, px);
+    }
+
+    /// The depth cue of `Palette::cue`, eight lanes.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    unsafe fn cue(p: &Palette, z: __m256) -> __m256 {
+        let t = _mm256_div_ps(_mm256_sub_ps(z, _mm256_set1_ps(p.z_near)), _mm256_set1_ps(p.span));
+        let t = _mm256_min_ps(_mm256_max_ps(t, _mm256_setzero_ps()), _mm256_set1_ps(1.0));
+        _mm256_add_ps(_mm256_set1_ps(p.near), _mm256_mul_ps(_mm256_set1_ps(p.far - p.near), t))
+    }
+
+    /// A colour in 0..1 to its RGBA8 channel, as `as u8` does: clamp to [0, 255], truncate.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    unsafe fn channel_u8(v: __m256) -> __m256i {
+        let v = _mm256_add_ps(_mm256_mul_ps(v, _mm256_set1_ps(255.0)), _mm256_set1_ps(0.5));
+        _mm256_cvttps_epi32(_mm256_min_ps(_mm256_max_ps(v, _mm256_setzero_ps()), _mm256_set1_ps(255.0)))
+    }
+
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    #[allow(clippy::too_many_arguments)]
+    pub(super) unsafe fn edge_pixels(
+        p: &Palette,
+        sh: Option<&Shading>,
+        depth: &[f32; 8],
+        ranks: &[u32; 8],
+        slots: &[u32; 8],
+        pool: &[Partials],
+        bg: [f32; 3],
+        bg_px: [u8; 4],
+        (px0, py): (usize, usize),
+        out: &mut [u8],
+    ) -> u32 {
+        let (zero, ones, flip) = (_mm256_setzero_si256(), _mm256_set1_epi32(-1), _mm256_set1_epi32(i32::MIN));
+        let k = _mm256_loadu_si256(ranks.as_ptr() as *const __m256i);
+        let z = _mm256_loadu_ps(depth.as_ptr());
+        let s = _mm256_loadu_si256(slots.as_ptr() as *const __m256i);
+        let none = _mm256_cmpeq_epi32(k, ones);
+        let has = _mm256_xor_si256(_mm256_cmpeq_epi32(s, zero), ones);
+        // Byte offsets of the lanes' entries in the pool (slot − 1 entries in).
+        let entry = _mm256_sub_epi32(s, _mm256_set1_epi32(1));
+        let at = |field: usize| _mm256_add_epi32(_mm256_mullo_epi32(entry, _mm256_set1_epi32(std::mem::size_of::<Partials>() as i32)), _mm256_set1_epi32(field as i32));
+        let base = pool.as_ptr() as *const i32;
+        let gather = |field: usize| _mm256_mask_i32gather_epi32::<1>(zero, base, at(field), has);
+        let key0 = std::mem::offset_of!(Partials, keys);
+        let count = gather(std::mem::offset_of!(Partials, count));
+        let (rank_p, ordered_p) = (gather(key0), gather(key0 + 4));
+        let a = _mm256_castsi256_ps(gather(std::mem::offset_of!(Partials, cover)));
+        let single = _mm256_and_si256(has, _mm256_cmpeq_epi32(count, _mm256_set1_epi32(1)));
+        // In front of the opaque fragment: its key below the opaque one's (depth bits ordered
+        // as `buffer::key`, then the rank; an empty pixel's +∞ and NO_RANK lose to any).
+        let bz = _mm256_castps_si256(z);
+        let ordered_o = _mm256_xor_si256(bz, _mm256_or_si256(_mm256_srai_epi32::<31>(bz), flip));
+        let below = |x: __m256i, y: __m256i| _mm256_cmpgt_epi32(_mm256_xor_si256(y, flip), _mm256_xor_si256(x, flip));
+        let front = _mm256_and_si256(single, _mm256_or_si256(below(ordered_p, ordered_o), _mm256_and_si256(_mm256_cmpeq_epi32(ordered_p, ordered_o), below(rank_p, k))));
+        // The partial fragment's depth back from its ordered bits (`buffer::key_depth`).
+        let positive = _mm256_cmpgt_epi32(zero, ordered_p);
+        let z_p = _mm256_castsi256_ps(_mm256_blendv_epi8(_mm256_xor_si256(ordered_p, ones), _mm256_andnot_si256(flip, ordered_p), positive));
+
+        // Ranks in the palette (they all are; the clamp keeps the gathers in bounds whatever).
+        let last = _mm256_set1_epi32(p.red.len() as i32 - 1);
+        let (k0, kp) = (_mm256_min_epu32(_mm256_andnot_si256(none, k), last), _mm256_min_epu32(_mm256_and_si256(front, rank_p), last));
+        // The colour factors under and over: the cue, or the shaded mode's.
+        let (g, g_p) = match sh {
+            None => (cue(p, z), cue(p, z_p)),
+            Some(sh) => (lit(p, sh, k0, None, z, px0, py), lit(p, sh, kp, None, z_p, px0, py)),
+        };
+        let t = _mm256_sub_ps(_mm256_set1_ps(1.0), a);
+        let front_ps = _mm256_castsi256_ps(front);
+        let channel = |table: &[f32], bg: f32| {
+            let under = _mm256_blendv_ps(_mm256_mul_ps(_mm256_i32gather_ps::<4>(table.as_ptr(), k0), g), _mm256_set1_ps(bg), _mm256_castsi256_ps(none));
+            let over = _mm256_mul_ps(_mm256_i32gather_ps::<4>(table.as_ptr(), kp), g_p);
+            channel_u8(_mm256_blendv_ps(under, _mm256_add_ps(_mm256_mul_ps(a, over), _mm256_mul_ps(t, under)), front_ps))
+        };
+        let (r, g, b) = (channel(&p.red, bg[0]), channel(&p.green, bg[1]), channel(&p.blue, bg[2]));
+        let px = _mm256_or_si256(_mm256_or_si256(r, _mm256_slli_epi32::<8>(g)), _mm256_or_si256(_mm256_slli_epi32::<16>(b), _mm256_set1_epi32(0xff00_0000u32 as i32)));
+        let empty = _mm256_andnot_si256(has, none);
+        let px = _mm256_blendv_epi8(px, _mm256_set1_epi32(i32::from_ne_bytes(bg_px)), empty);
+        _mm256_storeu_si256(out.as_mut_ptr() as *mut __m256i, px);
+        _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_andnot_si256(single, has))) as u32
+    }
+
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn plain_pixels(p: &Palette, depth: &[f32; 8], ranks: &[u32; 8], out: &mut [u8]) {
+        let z = _mm256_loadu_ps(depth.as_ptr());
+        let t = _mm256_div_ps(_mm256_sub_ps(z, _mm256_set1_ps(p.z_near)), _mm256_set1_ps(p.span));
+        let t = _mm256_min_ps(_mm256_max_ps(t, _mm256_setzero_ps()), _mm256_set1_ps(1.0));
+        let g = _mm256_add_ps(_mm256_set1_ps(p.near), _mm256_mul_ps(_mm256_set1_ps(p.far - p.near), t));
+        store_rgba(out, _mm256_loadu_si256(ranks.as_ptr() as *const __m256i), p, g);
+    }
+}
