@@ -10,7 +10,7 @@ use super::buffer::{Fragments, TILE};
 use super::edges::Candidates;
 use super::ellipse::SphereImage;
 use super::lanes::{disk_tile, DiskDepth, DiskTile, Simd};
-use super::spheres::Fill;
+use super::spheres::{depth_margin, Fill};
 
 /// The nearest depth an orthographic sphere has over the pixel squares of tile (tx, ty),
 /// less a margin for the rounding of the per-pixel f32 depths; None when it misses them.
@@ -27,8 +27,7 @@ fn tile_nearest(img: &SphereImage, fill: Fill, tx: usize, ty: usize) -> Option<f
     if fill == Fill::Constant {
         return Some((img.c.z - img.r) as f32 as f64);
     }
-    let margin = 1e-3 * img.r + 1e-6 * img.c.z.abs();
-    Some(img.c.z - h2.sqrt() * (img.r * img.l[0]) - margin)
+    Some(img.c.z - h2.sqrt() * (img.r * img.l[0]) - depth_margin(img))
 }
 
 /// Pass 1 of an orthographic sphere; `slot` is its place in the drawing order.

@@ -1,8 +1,8 @@
 //! Pass 2 of the anti-aliased modes. Pass 1 leaves, per sphere, its edge pixels that were in
 //! front of the opaque fragment when it was drawn (with their depth); once every sphere's
 //! covered pixels and every polygon are in, each of those still in front gets its exact
-//! covered area (a circle's from the memoised primitive, an ellipse's from the unit-disk
-//! frame). So a hidden edge costs one comparison, never an area.
+//! covered area (a circle's from the primitive's tables over its box, an ellipse's from the
+//! unit-disk frame). So a hidden edge costs one comparison, never an area.
 
 use super::buffer::{key, wins, Fragments};
 use super::coverage::CircleCoverage;

@@ -92,15 +92,22 @@ fn row_span(img: &SphereImage, py: usize, x0: usize, x1: usize, edges: Option<[O
     RowSpan { ca, cb, fa, fb }
 }
 
-/// The nearest depth of a sphere in perspective, less a margin for the rounding of the
-/// per-pixel f32 depths.
+/// How much nearer than its exact nearest depth a sphere's per-pixel f32 depths can come
+/// (their rounding), for comparing it with a tile's depth bound.
+#[inline(always)]
+pub(super) fn depth_margin(img: &SphereImage) -> f64 {
+    1e-3 * img.r + 1e-6 * img.c.z.abs()
+}
+
+/// The nearest depth of a sphere in perspective, less the margin for the rounding of the
+/// per-pixel f32 depths (the seed's constant depth is exactly its frontmost point's f32).
 #[inline(always)]
 fn nearest(img: &SphereImage, fill: Fill) -> f64 {
     let front = img.c.z - img.r;
     if fill == Fill::Constant {
         return front as f32 as f64;
     }
-    front - (1e-3 * img.r + 1e-6 * img.c.z.abs())
+    front - depth_margin(img)
 }
 
 /// Pass 1 of a sphere in perspective: the pixels it covers wholly (all of them without

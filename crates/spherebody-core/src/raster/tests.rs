@@ -55,18 +55,22 @@ fn differing(a: &[u8], b: &[u8]) -> usize {
     a.iter().zip(b).filter(|(x, y)| x != y).count()
 }
 
+/// A default renderer and `other` draw the same bytes for `scene`, every camera, every mode.
+fn assert_same_as(other: fn() -> Renderer, scene: &Scene) {
+    for cam in cameras() {
+        for mode in SOLID {
+            let (fast, plain) = (draw(&mut Renderer::new(), &cam, scene, mode), draw(&mut other(), &cam, scene, mode));
+            assert_eq!(differing(&fast, &plain), 0, "{mode:?} {}x{}", cam.width, cam.height);
+        }
+    }
+}
+
 #[test]
 fn avx2_and_portable_loops_draw_the_same_bytes() {
     let spheres = two_bodies();
     let polygons = floor_and_panel();
     for polys in [&[][..], &polygons[..]] {
-        let scene = Scene { spheres: &spheres, polygons: polys, ..Scene::default() };
-        for cam in cameras() {
-            for mode in SOLID {
-                let (fast, plain) = (draw(&mut Renderer::new(), &cam, &scene, mode), draw(&mut Renderer::portable(), &cam, &scene, mode));
-                assert_eq!(differing(&fast, &plain), 0, "{mode:?} {}x{}", cam.width, cam.height);
-            }
-        }
+        assert_same_as(Renderer::portable, &Scene { spheres: &spheres, polygons: polys, ..Scene::default() });
     }
 }
 
@@ -74,13 +78,7 @@ fn avx2_and_portable_loops_draw_the_same_bytes() {
 fn skipping_hidden_tiles_changes_no_byte() {
     let spheres = two_bodies();
     let polygons = floor_and_panel();
-    let scene = Scene { spheres: &spheres, polygons: &polygons, ..Scene::default() };
-    for cam in cameras() {
-        for mode in SOLID {
-            let (culled, full) = (draw(&mut Renderer::new(), &cam, &scene, mode), draw(&mut Renderer::without_culling(), &cam, &scene, mode));
-            assert_eq!(differing(&culled, &full), 0, "{mode:?} {}x{}", cam.width, cam.height);
-        }
-    }
+    assert_same_as(Renderer::without_culling, &Scene { spheres: &spheres, polygons: &polygons, ..Scene::default() });
 }
 
 #[test]
