@@ -6,7 +6,8 @@
 //! breaks ties the same way whatever order the items were drawn in; the opaque arrays follow
 //! the same rule (nearer depth, then lower rank). Pixels are kept in whole 8 × 8 tiles, each
 //! tile keeping an upper bound of its opaque depths (hierarchical z: a sphere wholly behind
-//! it skips the tile). Only rows' touched ranges are cleared between frames. A pixel with
+//! it skips the tile). Only the tiles drawn into are cleared between frames and resolved
+//! (the others are background). A pixel with
 //! more partial fragments than slots (many small spheres: toes, fingers far away) keeps the
 //! extra ones in an overflow list, so none is lost and the result still does not depend on
 //! drawing order.
@@ -68,8 +69,9 @@ pub(crate) struct Fragments {
     pub partials: Vec<Partials>,
     /// Partial fragments beyond the slots: (pixel, key, coverage).
     pub overflow: Vec<(u32, u64, f32)>,
-    /// Per row, the touched column range [lo, hi).
-    pub rows: Vec<(u32, u32)>,
+    /// Per tile, whether it was drawn into this frame, and those tiles in the order marked.
+    pub used: Vec<bool>,
+    pub used_list: Vec<u32>,
     /// Per tile, an upper bound of its pixels' opaque depths (+∞ while one is uncovered).
     pub tile_max: Vec<f32>,
     /// Keep every bound at +∞: nothing is skipped (the tests compare both).
@@ -90,29 +92,29 @@ impl Fragments {
                 slot: vec![0; tiles_x * tiles_y * TILE * TILE],
                 partials: Vec::new(),
                 overflow: Vec::new(),
-                rows: vec![(0, width as u32); height],
+                used: vec![true; tiles_x * tiles_y],
+                used_list: (0..(tiles_x * tiles_y) as u32).collect(),
                 tile_max: vec![f32::INFINITY; tiles_x * tiles_y],
             };
         }
         self.overflow.clear();
         self.partials.clear();
-        for y in 0..height {
-            let (lo, hi) = self.rows[y];
-            if lo < hi {
-                for x0 in (lo as usize / TILE * TILE..hi as usize).step_by(TILE) {
-                    let c = self.at(x0, y) / TILE;
-                    let chunk = &mut self.chunks[c];
-                    chunk.depth = [f32::INFINITY; TILE];
-                    if x0 + TILE > width {
-                        chunk.depth[width - x0..].fill(f32::NEG_INFINITY);
-                    }
-                    chunk.rank = [NO_RANK; TILE];
-                    self.slot[c * TILE..c * TILE + TILE].fill(0);
+        for k in 0..self.used_list.len() {
+            let t = self.used_list[k] as usize;
+            let (x0, y0) = (t % self.tiles_x * TILE, t / self.tiles_x * TILE);
+            // Rows and columns past the picture's edges keep depth −∞ (nothing is drawn there).
+            for chunk in self.chunks[t * TILE..t * TILE + TILE].iter_mut().take(height - y0) {
+                chunk.depth = [f32::INFINITY; TILE];
+                if x0 + TILE > width {
+                    chunk.depth[width - x0..].fill(f32::NEG_INFINITY);
                 }
+                chunk.rank = [NO_RANK; TILE];
             }
-            self.rows[y] = (u32::MAX, 0);
+            self.slot[t * TILE * TILE..(t + 1) * TILE * TILE].fill(0);
+            self.tile_max[t] = f32::INFINITY;
+            self.used[t] = false;
         }
-        self.tile_max.fill(f32::INFINITY);
+        self.used_list.clear();
     }
 
     /// Index of pixel (x, y): tile by tile, then row by row inside the tile.
@@ -131,11 +133,23 @@ impl Fragments {
         self.chunks[i / TILE].rank[i % TILE]
     }
 
+    /// Marks tile `t` as drawn into.
+    #[inline(always)]
+    pub fn touch_tile(&mut self, t: usize) {
+        if !self.used[t] {
+            self.used[t] = true;
+            self.used_list.push(t as u32);
+        }
+    }
+
+    /// Marks the tiles of tile row `ty` that hold columns [x0, x1).
     #[inline]
-    pub fn touch(&mut self, y: usize, x0: usize, x1: usize) {
-        let r = &mut self.rows[y];
-        r.0 = r.0.min(x0 as u32);
-        r.1 = r.1.max(x1 as u32);
+    pub fn touch(&mut self, ty: usize, x0: usize, x1: usize) {
+        if x0 < x1 {
+            for tx in x0 / TILE..=(x1 - 1) / TILE {
+                self.touch_tile(ty * self.tiles_x + tx);
+            }
+        }
     }
 
     /// The opaque fragment of pixel `i` as a key (EMPTY when none).

@@ -45,16 +45,13 @@ pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fi
     let aa = fill == Fill::Antialiased;
     let mut zs = [[0.0f32; TILE]; TILE];
     for ty in y0 / TILE..=(y1 - 1) / TILE {
-        let rows = ty * TILE..(ty * TILE + TILE).min(buf.height);
         for tx in x0 / TILE..=(x1 - 1) / TILE {
             match tile_nearest(img, fill, tx, ty) {
                 Some(z) if z <= buf.tile_max[ty * buf.tiles_x + tx] as f64 => {}
                 _ => continue,
             }
             let t0 = tx * TILE;
-            for py in rows.clone() {
-                buf.touch(py, t0, (t0 + TILE).min(buf.width));
-            }
+            buf.touch_tile(ty * buf.tiles_x + tx);
             let tile = DiskTile { u0: (t0 as f64 + 0.5 - cx) as f32, v0: ((ty * TILE) as f64 + 0.5 - cy) as f32, rp2: (rp * rp) as f32, depth, aa };
             let first = buf.at(t0, ty * TILE) / TILE;
             let (took, front) = disk_tile(simd, &mut buf.chunks[first..first + TILE], &tile, rank, &mut zs);

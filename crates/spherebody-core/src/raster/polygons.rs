@@ -4,7 +4,7 @@
 //! filled at the exact depth of its plane along the pixel's ray. With anti-aliasing, the
 //! pixels its edges pass through get the exact area of the square inside the polygon.
 
-use super::buffer::{key, Fragments};
+use super::buffer::{key, Fragments, TILE};
 use super::camera::{Camera, Projection};
 use super::coverage::polygon_pixel_area;
 use crate::collide::Polygon;
@@ -236,7 +236,7 @@ pub(crate) fn draw(buf: &mut Fragments, cam: &Camera, poly: &ProjectedPolygon, r
             }
         }
         if touched.0 < touched.1 {
-            buf.touch(py, touched.0, touched.1);
+            buf.touch(py / TILE, touched.0, touched.1);
         }
     }
 }

@@ -89,50 +89,62 @@ pub(super) fn resolve(r: &Renderer, cam: &Camera, mode: Mode, style: &Style, out
         quantize(color)
     };
     let simd = r.simd;
-    // Whole chunks of eight from the touched range's tile boundary; pixels of a chunk outside
-    // the range are empty (background).
-    let chunks_end = w / TILE * TILE;
-    for (py, &(lo, hi)) in f.rows.iter().enumerate() {
-        let out_row = &mut out[py * w * 4..(py + 1) * w * 4];
-        let (lo, hi) = if lo < hi { (lo as usize, hi as usize) } else { (w, w) };
-        let a = (lo / TILE * TILE).min(chunks_end);
-        let b = hi.div_ceil(TILE).saturating_mul(TILE).min(chunks_end).max(a);
-        fill(&mut out_row[..a * 4], bg_px);
-        for px in (a..b).step_by(TILE) {
-            let i = f.at(px, py);
-            let ranks = &f.chunks[i / TILE].rank;
-            let slots: &[u32; TILE] = f.slot[i..i + TILE].try_into().expect("tile row");
-            let chunk = &mut out_row[px * 4..(px + TILE) * 4];
-            // Lanes with an opaque fragment and no partial one (plain), and lanes with anything.
-            let (mut plain_lanes, mut busy) = (0u32, 0u32);
-            for l in 0..TILE {
-                let (partial, opaque) = (slots[l] != 0, ranks[l] != NO_RANK);
-                plain_lanes |= ((opaque & !partial) as u32) << l;
-                busy |= ((partial | opaque) as u32) << l;
-            }
-            if busy == 0 {
-                fill(chunk, bg_px);
+    // Tile by tile: runs of tiles nothing was drawn into are background; a drawn tile's rows
+    // go eight pixels at a time where the tile is whole (the lanes' forms), pixel by pixel in
+    // the picture's last, partial column of tiles.
+    let (th, tw) = (f.height.div_ceil(TILE), f.tiles_x);
+    for ty in 0..th {
+        let rows = ty * TILE..(ty * TILE + TILE).min(f.height);
+        let mut tx = 0;
+        while tx < tw {
+            let t = ty * tw + tx;
+            if !f.used[t] {
+                let run = f.used[t..ty * tw + tw].iter().position(|&u| u).unwrap_or(tw - tx);
+                let (a, b) = (tx * TILE, ((tx + run) * TILE).min(w));
+                for py in rows.clone() {
+                    fill(&mut out[(py * w + a) * 4..(py * w + b) * 4], bg_px);
+                }
+                tx += run;
                 continue;
             }
-            let depth = &f.chunks[i / TILE].depth;
-            let mut rest = !plain_lanes & ((1 << TILE) - 1);
-            match &shading {
-                None if rest == 0 => plain_pixels(simd, &palette, depth, ranks, chunk),
-                Some(sh) if rest == 0 => shaded_pixels(simd, &palette, sh, depth, ranks, px, py, chunk),
-                _ => rest = edge_pixels(simd, &palette, shading.as_ref(), depth, ranks, slots, &f.partials, bg, bg_px, (px, py), chunk),
+            let px = tx * TILE;
+            for py in rows.clone() {
+                let i = f.at(px, py);
+                let row = &mut out[(py * w + px) * 4..(py * w + (px + TILE).min(w)) * 4];
+                if px + TILE > w {
+                    for l in 0..w - px {
+                        row[4 * l..4 * l + 4].copy_from_slice(&pixel(i + l, px + l, py));
+                    }
+                    continue;
+                }
+                let ranks = &f.chunks[i / TILE].rank;
+                let slots: &[u32; TILE] = f.slot[i..i + TILE].try_into().expect("tile row");
+                // Lanes with an opaque fragment and no partial one (plain), and lanes with anything.
+                let (mut plain_lanes, mut busy) = (0u32, 0u32);
+                for l in 0..TILE {
+                    let (partial, opaque) = (slots[l] != 0, ranks[l] != NO_RANK);
+                    plain_lanes |= ((opaque & !partial) as u32) << l;
+                    busy |= ((partial | opaque) as u32) << l;
+                }
+                if busy == 0 {
+                    fill(row, bg_px);
+                    continue;
+                }
+                let depth = &f.chunks[i / TILE].depth;
+                let mut rest = !plain_lanes & ((1 << TILE) - 1);
+                match &shading {
+                    None if rest == 0 => plain_pixels(simd, &palette, depth, ranks, row),
+                    Some(sh) if rest == 0 => shaded_pixels(simd, &palette, sh, depth, ranks, px, py, row),
+                    _ => rest = edge_pixels(simd, &palette, shading.as_ref(), depth, ranks, slots, &f.partials, bg, bg_px, (px, py), row),
+                }
+                while rest != 0 {
+                    let l = rest.trailing_zeros() as usize;
+                    rest &= rest - 1;
+                    row[4 * l..4 * l + 4].copy_from_slice(&pixel(i + l, px + l, py));
+                }
             }
-            while rest != 0 {
-                let l = rest.trailing_zeros() as usize;
-                rest &= rest - 1;
-                chunk[4 * l..4 * l + 4].copy_from_slice(&pixel(i + l, px + l, py));
-            }
+            tx += 1;
         }
-        // The end of the range past the last whole chunk, then the background.
-        let c = hi.max(b);
-        for px in b..c {
-            out_row[px * 4..px * 4 + 4].copy_from_slice(&pixel(f.at(px, py), px, py));
-        }
-        fill(&mut out_row[c * 4..], bg_px);
     }
 }
 

@@ -173,13 +173,13 @@ fn walk(buf: &mut Fragments, img: &SphereImage, fill: Fill, rows: &[RowSpan], y0
         for py in ra..rb {
             let sp = rows[py - y0];
             if sp.ca < sp.cb {
-                buf.touch(py, sp.ca, sp.cb);
                 (lo, hi) = (lo.min(sp.ca), hi.max(sp.cb));
             }
         }
         if lo >= hi {
             continue;
         }
+        buf.touch(ty, lo, hi);
         for tx in lo / TILE..=(hi - 1) / TILE {
             if near > buf.tile_max[ty * buf.tiles_x + tx] as f64 {
                 continue;
