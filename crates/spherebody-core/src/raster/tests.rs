@@ -83,14 +83,18 @@ fn skipping_hidden_tiles_changes_no_byte() {
 
 #[test]
 fn a_reused_renderer_draws_each_frame_afresh() {
+    // The frame before touches tiles (spheres and polygons) that the next one does not: only
+    // the tiles drawn into are cleared, so any left stale would show.
     let spheres = two_bodies();
-    let scene = Scene { spheres: &spheres, ..Scene::default() };
+    let polygons = floor_and_panel();
+    let scene = Scene { spheres: &spheres, polygons: &polygons, ..Scene::default() };
     let few = Scene { spheres: &spheres[..40], ..Scene::default() };
-    let cam = &cameras()[0];
-    let mut r = Renderer::new();
-    for mode in SOLID {
-        let want = draw(&mut Renderer::new(), cam, &few, mode);
-        draw(&mut r, cam, &scene, mode);
-        assert_eq!(differing(&draw(&mut r, cam, &few, mode), &want), 0, "{mode:?}");
+    for cam in cameras() {
+        let mut r = Renderer::new();
+        for mode in SOLID {
+            let want = draw(&mut Renderer::new(), &cam, &few, mode);
+            draw(&mut r, &cam, &scene, mode);
+            assert_eq!(differing(&draw(&mut r, &cam, &few, mode), &want), 0, "{mode:?} {}x{}", cam.width, cam.height);
+        }
     }
 }
