@@ -197,6 +197,7 @@ fn disk_triangle(p: glam::DVec2, q: glam::DVec2) -> f64 {
 /// area is the shoelace area of the clipped polygon, with each exit–entry pair joined by its
 /// chord, plus the circular segment between each chord and its arc, ½(θ − sin θ). One
 /// arcsine per arc, no angle function otherwise.
+#[inline(always)]
 pub fn disk_quad_area(q: &[glam::DVec2; 4]) -> f64 {
     use glam::DVec2;
     let inside = q.map(|p| p.length_squared() <= 1.0);

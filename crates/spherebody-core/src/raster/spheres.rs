@@ -193,6 +193,7 @@ fn walk(buf: &mut Fragments, img: &SphereImage, fill: Fill, rows: &[RowSpan], y0
 
 /// Exact area of pixel (px, py) inside an image ellipse: the square mapped by Lᵀ to the frame
 /// where the ellipse is the unit disk (a parallelogram there), its disk area, scaled back.
+#[inline(always)]
 pub(crate) fn ellipse_pixel_area(img: &SphereImage, px: usize, py: usize) -> f64 {
     let (x, y) = (px as f64, py as f64);
     let corners: [DVec2; 4] = [img.to_unit(x, y), img.to_unit(x + 1.0, y), img.to_unit(x + 1.0, y + 1.0), img.to_unit(x, y + 1.0)];
