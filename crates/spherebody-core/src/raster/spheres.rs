@@ -122,16 +122,24 @@ pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fi
     s.rows.clear();
     if aa {
         s.chords.clear();
-        s.chords.extend((y0..=y1).map(|y| img.chord(y as f64)));
-        let chords = &s.chords;
-        s.rows.extend((y0..y1).map(|py| row_span(img, py, x0, x1, Some([chords[py - y0], chords[py - y0 + 1]]))));
+        // Plain loops (not iterator adaptors, which are compiled apart from the AVX2 build).
+        for y in y0..=y1 {
+            s.chords.push(img.chord(y as f64));
+        }
+        for py in y0..y1 {
+            let span = row_span(img, py, x0, x1, Some([s.chords[py - y0], s.chords[py - y0 + 1]]));
+            s.rows.push(span);
+        }
     } else {
-        s.rows.extend((y0..y1).map(|py| row_span(img, py, x0, x1, None)));
+        for py in y0..y1 {
+            s.rows.push(row_span(img, py, x0, x1, None));
+        }
     }
     let rows = &s.rows;
     let constant = img.depth(0.0, 0.0, true) as f32;
     let Some(ray) = img.ray_sphere() else { return };
-    walk(buf, img, fill, rows, y0, |buf, tx, ty| {
+    // Inlined, so that the tile's loops are compiled into the caller's AVX2 build.
+    walk(buf, img, fill, rows, y0, #[inline(always)] |buf, tx, ty| {
         let t0 = tx * TILE;
         let mut wrote = false;
         for py in (ty * TILE).max(y0)..(ty * TILE + TILE).min(y0 + rows.len()) {
