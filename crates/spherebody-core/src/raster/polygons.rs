@@ -149,7 +149,13 @@ pub(crate) fn draw(buf: &mut Fragments, cam: &Camera, poly: &ProjectedPolygon, r
     let y1 = ((yhi.floor() + 1.0).clamp(0.0, h as f64)) as usize;
     let flat = constant.then(|| poly.camera_points.iter().map(|p| p.z).fold(f64::INFINITY, f64::min) as f32);
     let n = pts.len();
+    // The columns touched in the current tile row, marked once per tile row.
+    let mut tile_row = (y0 / TILE, usize::MAX, 0);
     for py in y0..y1 {
+        if py / TILE != tile_row.0 {
+            buf.touch(tile_row.0, tile_row.1, tile_row.2);
+            tile_row = (py / TILE, usize::MAX, 0);
+        }
         let v = py as f64 + 0.5;
         s.xs.clear();
         for i in 0..n {
@@ -235,8 +241,7 @@ pub(crate) fn draw(buf: &mut Fragments, cam: &Camera, poly: &ProjectedPolygon, r
                 }
             }
         }
-        if touched.0 < touched.1 {
-            buf.touch(py / TILE, touched.0, touched.1);
-        }
+        (tile_row.1, tile_row.2) = (tile_row.1.min(touched.0), tile_row.2.max(touched.1));
     }
+    buf.touch(tile_row.0, tile_row.1, tile_row.2);
 }
