@@ -163,33 +163,6 @@ pub(crate) fn select(c: bool, a: f64, b: f64) -> f64 {
     f64::from_bits((a.to_bits() & (c as u64).wrapping_neg()) | (b.to_bits() & (!c as u64).wrapping_neg()))
 }
 
-/// Signed area of the unit disk ∩ triangle (0, p, q).
-fn disk_triangle(p: glam::DVec2, q: glam::DVec2) -> f64 {
-    let d = q - p;
-    let (a, b, c) = (d.length_squared(), p.dot(d), p.length_squared() - 1.0);
-    let mut ts = [0.0, 1.0, 1.0, 1.0];
-    let mut n = 1;
-    let disc = b * b - a * c;
-    if a > 0.0 && disc > 0.0 {
-        let root = disc.sqrt();
-        for t in [(-b - root) / a, (-b + root) / a] {
-            if t > 0.0 && t < 1.0 {
-                ts[n] = t;
-                n += 1;
-            }
-        }
-    }
-    ts[n] = 1.0;
-    let mut area = 0.0;
-    for k in 0..n {
-        let (s, e) = (p + d * ts[k], p + d * ts[k + 1]);
-        let mid = p + d * (0.5 * (ts[k] + ts[k + 1]));
-        let cross = s.perp_dot(e);
-        area += if mid.length_squared() <= 1.0 { 0.5 * cross } else { 0.5 * cross.atan2(s.dot(e)) };
-    }
-    area
-}
-
 /// Area of the unit disk inside a convex quadrilateral given counter-clockwise (x right, y
 /// up; a pixel square mapped by an orientation-preserving affine map). The boundary of the
 /// intersection alternates pieces of the quadrilateral's edges (inside the disk) and arcs of
@@ -263,12 +236,6 @@ fn shoelace(p: &[glam::DVec2]) -> f64 {
     0.5 * p.windows(2).skip(1).map(|w| (w[0] - o).perp_dot(w[1] - o)).sum::<f64>()
 }
 
-/// Area of the unit disk inside a convex polygon (either orientation).
-pub fn disk_polygon_area(poly: &[glam::DVec2]) -> f64 {
-    let n = poly.len();
-    (0..n).map(|i| disk_triangle(poly[i], poly[(i + 1) % n])).sum::<f64>().abs()
-}
-
 /// Area of a polygon (any simple polygon, concave too) inside the square [x, x+1] × [y, y+1]:
 /// the polygon clipped by each side of the square in turn (Sutherland–Hodgman; a convex clip
 /// window works for any subject), then the shoelace formula. `scratch` holds two buffers.
@@ -303,6 +270,40 @@ pub fn polygon_pixel_area(poly: &[glam::DVec2], x: f64, y: f64, scratch: &mut (V
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Signed area of the unit disk ∩ triangle (0, p, q): with `disk_polygon_area`, the
+    /// independent reference that `disk_quad_area` is tested against.
+    fn disk_triangle(p: glam::DVec2, q: glam::DVec2) -> f64 {
+        let d = q - p;
+        let (a, b, c) = (d.length_squared(), p.dot(d), p.length_squared() - 1.0);
+        let mut ts = [0.0, 1.0, 1.0, 1.0];
+        let mut n = 1;
+        let disc = b * b - a * c;
+        if a > 0.0 && disc > 0.0 {
+            let root = disc.sqrt();
+            for t in [(-b - root) / a, (-b + root) / a] {
+                if t > 0.0 && t < 1.0 {
+                    ts[n] = t;
+                    n += 1;
+                }
+            }
+        }
+        ts[n] = 1.0;
+        let mut area = 0.0;
+        for k in 0..n {
+            let (s, e) = (p + d * ts[k], p + d * ts[k + 1]);
+            let mid = p + d * (0.5 * (ts[k] + ts[k + 1]));
+            let cross = s.perp_dot(e);
+            area += if mid.length_squared() <= 1.0 { 0.5 * cross } else { 0.5 * cross.atan2(s.dot(e)) };
+        }
+        area
+    }
+
+    /// Area of the unit disk inside a convex polygon (either orientation).
+    fn disk_polygon_area(poly: &[glam::DVec2]) -> f64 {
+        let n = poly.len();
+        (0..n).map(|i| disk_triangle(poly[i], poly[(i + 1) % n])).sum::<f64>().abs()
+    }
 
     fn numeric(cx: f64, cy: f64, r: f64, x0: f64, y0: f64, n: usize) -> f64 {
         let mut hits = 0usize;

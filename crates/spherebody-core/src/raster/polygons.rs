@@ -201,7 +201,6 @@ pub(crate) fn draw(buf: &mut Fragments, cam: &Camera, poly: &ProjectedPolygon, r
             }
             s.edges = merged;
         }
-        let mut touched = (usize::MAX, 0);
         let fill = |buf: &mut Fragments, a: usize, b: usize| {
             for px in a..b {
                 let z = flat.unwrap_or_else(|| poly.depth(cam, px as f64 + 0.5, v) as f32);
@@ -215,7 +214,7 @@ pub(crate) fn draw(buf: &mut Fragments, cam: &Camera, poly: &ProjectedPolygon, r
             if a >= b {
                 continue;
             }
-            touched = (touched.0.min(a), touched.1.max(b));
+            (tile_row.1, tile_row.2) = (tile_row.1.min(a), tile_row.2.max(b));
             // Interior pixels: the span less the edge pixels.
             let mut at = a;
             for &(ea, eb) in s.edges.iter().filter(|e| e.1 > a && e.0 < b) {
@@ -227,7 +226,7 @@ pub(crate) fn draw(buf: &mut Fragments, cam: &Camera, poly: &ProjectedPolygon, r
             }
         }
         for &(ea, eb) in &s.edges {
-            touched = (touched.0.min(ea), touched.1.max(eb));
+            (tile_row.1, tile_row.2) = (tile_row.1.min(ea), tile_row.2.max(eb));
             for px in ea..eb {
                 let c = polygon_pixel_area(pts, px as f64, py as f64, &mut s.clip);
                 if c <= 0.0 {
@@ -241,7 +240,6 @@ pub(crate) fn draw(buf: &mut Fragments, cam: &Camera, poly: &ProjectedPolygon, r
                 }
             }
         }
-        (tile_row.1, tile_row.2) = (tile_row.1.min(touched.0), tile_row.2.max(touched.1));
     }
     buf.touch(tile_row.0, tile_row.1, tile_row.2);
 }

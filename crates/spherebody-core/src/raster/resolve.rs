@@ -161,21 +161,25 @@ pub(super) fn fill(out: &mut [u8], px: [u8; 4]) {
     let (head, words, tail) = unsafe { out.align_to_mut::<u32>() };
     let k = head.len() % 4;
     head.iter_mut().zip(px.iter().cycle()).for_each(|(b, &p)| *b = p);
-    let word = u32::from_ne_bytes([px[k], px[(k + 1) % 4], px[(k + 2) % 4], px[(k + 3) % 4]]);
+    fill_words(words, u32::from_ne_bytes([px[k], px[(k + 1) % 4], px[(k + 2) % 4], px[(k + 3) % 4]]));
+    tail.iter_mut().zip(px.iter().cycle().skip(k)).for_each(|(b, &p)| *b = p);
+}
+
+/// Fills words with one value; long runs (the background of large pictures) with the string
+/// store, which writes whole cache lines without reading them first (about 15 % faster than a
+/// store loop there).
+#[inline(always)]
+fn fill_words(words: &mut [u32], word: u32) {
     #[cfg(target_arch = "x86_64")]
     if words.len() >= 256 {
-        // Long runs (the background of large pictures): the string store, which writes whole
-        // cache lines without reading them first (about 15 % faster than a store loop there).
         // SAFETY: writes exactly `words.len()` u32s from the start of `words`; the direction
         // flag is clear (the ABI's default), and rcx, rdi are declared clobbered.
         unsafe {
             std::arch::asm!("rep stosd", inout("rcx") words.len() => _, inout("rdi") words.as_mut_ptr() => _, in("eax") word, options(nostack, preserves_flags));
         }
-        tail.iter_mut().zip(px.iter().cycle().skip(k)).for_each(|(b, &p)| *b = p);
         return;
     }
     words.fill(word);
-    tail.iter_mut().zip(px.iter().cycle().skip(k)).for_each(|(b, &p)| *b = p);
 }
 
 /// The shaded mode's tables, per rank (see `Shading`).
