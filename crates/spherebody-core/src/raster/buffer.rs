@@ -173,6 +173,14 @@ impl Fragments {
         }
     }
 
+    /// Sets the depth bound of tile `t` (its largest opaque depth, found by the caller).
+    #[inline(always)]
+    pub fn set_tile_max(&mut self, t: usize, m: f32) {
+        if !self.no_cull {
+            self.tile_max[t] = m;
+        }
+    }
+
     /// Recomputes the depth bound of the tile at tile row `ty`, column `tx`.
     #[inline]
     pub fn update_tile(&mut self, tx: usize, ty: usize) {

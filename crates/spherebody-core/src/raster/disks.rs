@@ -54,7 +54,7 @@ pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fi
             buf.touch_tile(ty * buf.tiles_x + tx);
             let tile = DiskTile { u0: (t0 as f64 + 0.5 - cx) as f32, v0: ((ty * TILE) as f64 + 0.5 - cy) as f32, rp2: (rp * rp) as f32, depth, aa };
             let first = buf.at(t0, ty * TILE) / TILE;
-            let (took, front) = disk_tile(simd, &mut buf.chunks[first..first + TILE], &tile, rank, &mut zs);
+            let (bound, front) = disk_tile(simd, &mut buf.chunks[first..first + TILE], &tile, rank, &mut zs);
             for (r, &bits) in front.iter().enumerate() {
                 let mut bits = bits as u32;
                 while bits != 0 {
@@ -63,8 +63,8 @@ pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fi
                     edges.push(slot, t0 + l, ty * TILE + r, zs[r][l]);
                 }
             }
-            if took {
-                buf.update_tile(tx, ty);
+            if let Some(m) = bound {
+                buf.set_tile_max(ty * buf.tiles_x + tx, m);
             }
         }
     }

@@ -172,18 +172,19 @@ pub(crate) fn depth_test(simd: Simd, depth: &mut [f32; TILE], ranks: &mut [u32; 
 }
 
 /// The depth test of an orthographic sphere over one tile (`chunks`, one per row): covered
-/// pixels in front take the sphere. Returns whether one did and, with anti-aliasing, per row
-/// the bits of the edge pixels (touched, not covered) in front, with the sphere's depth in
-/// `zs` for the rows that have some.
+/// pixels in front take the sphere. Returns the tile's largest opaque depth afterwards when
+/// one did (its new bound, found while the rows are in registers) and, with anti-aliasing,
+/// per row the bits of the edge pixels (touched, not covered) in front, with the sphere's
+/// depth in `zs` for the rows that have some.
 #[inline(always)]
-pub(crate) fn disk_tile(simd: Simd, chunks: &mut [Chunk], t: &DiskTile, rank: u32, zs: &mut [[f32; TILE]; TILE]) -> (bool, [u8; TILE]) {
+pub(crate) fn disk_tile(simd: Simd, chunks: &mut [Chunk], t: &DiskTile, rank: u32, zs: &mut [[f32; TILE]; TILE]) -> (Option<f32>, [u8; TILE]) {
     #[cfg(target_arch = "x86_64")]
     if simd.avx2 {
         // SAFETY: the CPU has AVX2 (`Simd::detect`).
         return unsafe { avx2::disk_tile(chunks, t, rank, zs) };
     }
     let _ = simd;
-    let (mut took, mut front) = (false, [0u8; TILE]);
+    let (mut took, mut front, mut bound) = (false, [0u8; TILE], f32::NEG_INFINITY);
     for (r, chunk) in chunks.iter_mut().enumerate().take(TILE) {
         for l in 0..TILE {
             let (covered, touched, z) = t.lane(r, l);
@@ -196,9 +197,10 @@ pub(crate) fn disk_tile(simd: Simd, chunks: &mut [Chunk], t: &DiskTile, rank: u3
                 front[r] |= 1 << l;
             }
             zs[r][l] = z;
+            bound = if chunk.depth[l] > bound { chunk.depth[l] } else { bound };
         }
     }
-    (took, front)
+    (took.then_some(bound), front)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -250,7 +252,7 @@ mod avx2 {
 
     #[inline]
     #[target_feature(enable = "avx2")]
-    pub(super) unsafe fn disk_tile(chunks: &mut [Chunk], t: &DiskTile, rank: u32, zs: &mut [[f32; 8]; 8]) -> (bool, [u8; 8]) {
+    pub(super) unsafe fn disk_tile(chunks: &mut [Chunk], t: &DiskTile, rank: u32, zs: &mut [[f32; 8]; 8]) -> (Option<f32>, [u8; 8]) {
         let flip = _mm256_set1_epi32(i32::MIN);
         let rank_flipped = _mm256_set1_epi32((rank ^ 0x8000_0000) as i32);
         let ranks = _mm256_set1_epi32(rank as i32);
@@ -261,8 +263,9 @@ mod avx2 {
         let far_u = _mm256_mul_ps(_mm256_add_ps(ax, half), _mm256_add_ps(ax, half));
         let near_u = _mm256_max_ps(_mm256_sub_ps(ax, half), zero);
         let (near_u, du2) = (_mm256_mul_ps(near_u, near_u), _mm256_mul_ps(du, du));
-        let (mut took, mut front) = (_mm256_setzero_si256(), [0u8; 8]);
+        let (mut took, mut front, mut bound) = (_mm256_setzero_si256(), [0u8; 8], _mm256_set1_ps(f32::NEG_INFINITY));
         for (r, chunk) in chunks.iter_mut().enumerate().take(8) {
+            let d = _mm256_loadu_ps(chunk.depth.as_ptr());
             let (dv, base, far_v, near_v) = t.row(r);
             let (covered, touched) = if t.aa {
                 let covered = _mm256_cmp_ps::<_CMP_LE_OQ>(_mm256_add_ps(far_u, _mm256_set1_ps(far_v)), rp2);
@@ -272,6 +275,7 @@ mod avx2 {
                 (inside, inside)
             };
             if _mm256_movemask_ps(touched) == 0 {
+                bound = _mm256_max_ps(bound, d);
                 continue;
             }
             let z = match t.depth {
@@ -281,12 +285,13 @@ mod avx2 {
                     _mm256_sub_ps(_mm256_set1_ps(cz), _mm256_mul_ps(h, _mm256_set1_ps(inv)))
                 }
             };
-            let d = _mm256_loadu_ps(chunk.depth.as_ptr());
             let k = _mm256_loadu_si256(chunk.rank.as_ptr() as *const __m256i);
             let lower = _mm256_cmpgt_epi32(_mm256_xor_si256(k, flip), rank_flipped);
             let nearer = _mm256_or_si256(_mm256_castps_si256(_mm256_cmp_ps::<_CMP_LT_OQ>(z, d)), _mm256_and_si256(_mm256_castps_si256(_mm256_cmp_ps::<_CMP_EQ_OQ>(z, d)), lower));
             let take = _mm256_and_si256(nearer, _mm256_castps_si256(covered));
-            _mm256_storeu_ps(chunk.depth.as_mut_ptr(), _mm256_blendv_ps(d, z, _mm256_castsi256_ps(take)));
+            let d = _mm256_blendv_ps(d, z, _mm256_castsi256_ps(take));
+            _mm256_storeu_ps(chunk.depth.as_mut_ptr(), d);
+            bound = _mm256_max_ps(bound, d);
             _mm256_storeu_si256(chunk.rank.as_mut_ptr() as *mut __m256i, _mm256_blendv_epi8(k, ranks, take));
             took = _mm256_or_si256(took, take);
             if t.aa {
@@ -295,6 +300,11 @@ mod avx2 {
                 _mm256_storeu_ps(zs[r].as_mut_ptr(), z);
             }
         }
-        (_mm256_testz_si256(took, took) == 0, front)
+        if _mm256_testz_si256(took, took) != 0 {
+            return (None, front);
+        }
+        let m = _mm_max_ps(_mm256_castps256_ps128(bound), _mm256_extractf128_ps::<1>(bound));
+        let m = _mm_max_ps(m, _mm_movehl_ps(m, m));
+        (Some(_mm_cvtss_f32(_mm_max_ss(m, _mm_movehdup_ps(m)))), front)
     }
 }
