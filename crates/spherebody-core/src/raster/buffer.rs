@@ -6,8 +6,8 @@
 //! breaks ties the same way whatever order the items were drawn in; the opaque arrays follow
 //! the same rule (nearer depth, then lower rank). Pixels are kept in whole 8 × 8 tiles, each
 //! tile keeping an upper bound of its opaque depths (hierarchical z: a sphere wholly behind
-//! it skips the tile). Only the tiles drawn into are cleared between frames and resolved
-//! (the others are background). A pixel with
+//! it skips the tile). Only the tiles drawn into are cleared (as they are first marked) and
+//! resolved (the others are background). A pixel with
 //! more partial fragments than slots (many small spheres: toes, fingers far away) keeps the
 //! extra ones in an overflow list, so none is lost and the result still does not depend on
 //! drawing order.
@@ -79,6 +79,7 @@ pub(crate) struct Fragments {
 }
 
 impl Fragments {
+    /// Starts a picture: no tile is drawn into yet (each is cleared when first marked).
     pub fn reset(&mut self, width: usize, height: usize) {
         if self.width != width || self.height != height {
             let (tiles_x, tiles_y) = (width.div_ceil(TILE), height.div_ceil(TILE));
@@ -92,29 +93,35 @@ impl Fragments {
                 slot: vec![0; tiles_x * tiles_y * TILE * TILE],
                 partials: Vec::new(),
                 overflow: Vec::new(),
-                used: vec![true; tiles_x * tiles_y],
-                used_list: (0..(tiles_x * tiles_y) as u32).collect(),
+                used: vec![false; tiles_x * tiles_y],
+                used_list: Vec::new(),
                 tile_max: vec![f32::INFINITY; tiles_x * tiles_y],
             };
         }
         self.overflow.clear();
         self.partials.clear();
-        for k in 0..self.used_list.len() {
-            let t = self.used_list[k] as usize;
-            let (x0, y0) = (t % self.tiles_x * TILE, t / self.tiles_x * TILE);
-            // Rows and columns past the picture's edges keep depth −∞ (nothing is drawn there).
-            for chunk in self.chunks[t * TILE..t * TILE + TILE].iter_mut().take(height - y0) {
-                chunk.depth = [f32::INFINITY; TILE];
-                if x0 + TILE > width {
-                    chunk.depth[width - x0..].fill(f32::NEG_INFINITY);
-                }
-                chunk.rank = [NO_RANK; TILE];
-            }
-            self.slot[t * TILE * TILE..(t + 1) * TILE * TILE].fill(0);
-            self.tile_max[t] = f32::INFINITY;
-            self.used[t] = false;
+        for &t in &self.used_list {
+            self.tile_max[t as usize] = f32::INFINITY;
+            self.used[t as usize] = false;
         }
         self.used_list.clear();
+    }
+
+    /// Clears tile `t`'s fragments as it is first drawn into (just before its pixels are
+    /// used, so that they are in cache then).
+    #[inline(always)]
+    fn clear_tile(&mut self, t: usize) {
+        let (x0, y0) = (t % self.tiles_x * TILE, t / self.tiles_x * TILE);
+        let width = self.width;
+        // Rows and columns past the picture's edges keep depth −∞ (nothing is drawn there).
+        for chunk in self.chunks[t * TILE..t * TILE + TILE].iter_mut().take(self.height - y0) {
+            chunk.depth = [f32::INFINITY; TILE];
+            if x0 + TILE > width {
+                chunk.depth[width - x0..].fill(f32::NEG_INFINITY);
+            }
+            chunk.rank = [NO_RANK; TILE];
+        }
+        self.slot[t * TILE * TILE..(t + 1) * TILE * TILE].fill(0);
     }
 
     /// Index of pixel (x, y): tile by tile, then row by row inside the tile.
@@ -133,12 +140,14 @@ impl Fragments {
         self.chunks[i / TILE].rank[i % TILE]
     }
 
-    /// Marks tile `t` as drawn into.
+    /// Marks tile `t` as drawn into, clearing it the first time: every write to a tile's
+    /// fragments comes after this.
     #[inline(always)]
     pub fn touch_tile(&mut self, t: usize) {
         if !self.used[t] {
             self.used[t] = true;
             self.used_list.push(t as u32);
+            self.clear_tile(t);
         }
     }
 
@@ -150,6 +159,24 @@ impl Fragments {
                 self.touch_tile(ty * self.tiles_x + tx);
             }
         }
+    }
+
+    /// As `touch`, for pixel rows drawn one after another: `marked` (tile row, first and end
+    /// tile) holds the tiles marked so far in the current tile row, and only those beyond
+    /// them are marked (it grows to their hull).
+    #[inline]
+    pub fn touch_columns(&mut self, marked: &mut (usize, usize, usize), ty: usize, x0: usize, x1: usize) {
+        if x0 >= x1 {
+            return;
+        }
+        if marked.0 != ty {
+            *marked = (ty, x0 / TILE, x0 / TILE);
+        }
+        let (lo, hi) = ((x0 / TILE).min(marked.1), ((x1 - 1) / TILE + 1).max(marked.2));
+        for tx in (lo..marked.1).chain(marked.2..hi) {
+            self.touch_tile(ty * self.tiles_x + tx);
+        }
+        (marked.1, marked.2) = (lo, hi);
     }
 
     /// The opaque fragment of pixel `i` as a key (EMPTY when none).
@@ -268,6 +295,7 @@ mod tests {
     fn partials_keep_the_nearest_in_order() {
         let mut f = Fragments::default();
         f.reset(1, 1);
+        f.touch_tile(0);
         for (d, c) in [(5.0, 0.1), (1.0, 0.2), (3.0, 0.3), (0.5, 0.4), (9.0, 0.5)] {
             f.partial(0, key(d, 0), c);
         }

@@ -127,13 +127,16 @@ pub(crate) fn outer_edges(polys: &[Polygon]) -> Vec<Vec<bool>> {
 
 pub(crate) struct PolygonScratch {
     xs: Vec<f64>,
+    /// The row's interior spans (pixel centres inside) and its merged edge-pixel spans.
+    spans: Vec<(usize, usize)>,
     edges: Vec<(usize, usize)>,
+    merged: Vec<(usize, usize)>,
     clip: (Vec<DVec2>, Vec<DVec2>),
 }
 
 impl Default for PolygonScratch {
     fn default() -> Self {
-        PolygonScratch { xs: Vec::new(), edges: Vec::new(), clip: (Vec::new(), Vec::new()) }
+        PolygonScratch { xs: Vec::new(), spans: Vec::new(), edges: Vec::new(), merged: Vec::new(), clip: (Vec::new(), Vec::new()) }
     }
 }
 
@@ -149,13 +152,9 @@ pub(crate) fn draw(buf: &mut Fragments, cam: &Camera, poly: &ProjectedPolygon, r
     let y1 = ((yhi.floor() + 1.0).clamp(0.0, h as f64)) as usize;
     let flat = constant.then(|| poly.camera_points.iter().map(|p| p.z).fold(f64::INFINITY, f64::min) as f32);
     let n = pts.len();
-    // The columns touched in the current tile row, marked once per tile row.
-    let mut tile_row = (y0 / TILE, usize::MAX, 0);
+    // The tiles marked so far in the current tile row (a row marks only tiles beyond them).
+    let mut marked = (usize::MAX, 0, 0);
     for py in y0..y1 {
-        if py / TILE != tile_row.0 {
-            buf.touch(tile_row.0, tile_row.1, tile_row.2);
-            tile_row = (py / TILE, usize::MAX, 0);
-        }
         let v = py as f64 + 0.5;
         s.xs.clear();
         for i in 0..n {
@@ -192,15 +191,26 @@ pub(crate) fn draw(buf: &mut Fragments, cam: &Camera, poly: &ProjectedPolygon, r
                 }
             }
             s.edges.sort_unstable();
-            let mut merged: Vec<(usize, usize)> = Vec::with_capacity(s.edges.len());
+            s.merged.clear();
             for &(a, b) in &s.edges {
-                match merged.last_mut() {
+                match s.merged.last_mut() {
                     Some(m) if a <= m.1 => m.1 = m.1.max(b),
-                    _ => merged.push((a, b)),
+                    _ => s.merged.push((a, b)),
                 }
             }
-            s.edges = merged;
+            std::mem::swap(&mut s.edges, &mut s.merged);
         }
+        s.spans.clear();
+        for pair in s.xs.chunks_exact(2) {
+            let a = ((pair[0] - 0.5).ceil().max(0.0) as usize).min(w);
+            let b = (((pair[1] - 0.5).floor() + 1.0).max(0.0) as usize).min(w);
+            if a < b {
+                s.spans.push((a, b));
+            }
+        }
+        // The row's tiles are marked (and so cleared) before any of its pixels is written.
+        let (lo, hi) = s.spans.iter().chain(&s.edges).fold((usize::MAX, 0), |(lo, hi), &(a, b)| (lo.min(a), hi.max(b)));
+        buf.touch_columns(&mut marked, py / TILE, lo, hi);
         let fill = |buf: &mut Fragments, a: usize, b: usize| {
             for px in a..b {
                 let z = flat.unwrap_or_else(|| poly.depth(cam, px as f64 + 0.5, v) as f32);
@@ -208,13 +218,7 @@ pub(crate) fn draw(buf: &mut Fragments, cam: &Camera, poly: &ProjectedPolygon, r
                 buf.opaque(i, z, rank);
             }
         };
-        for pair in s.xs.chunks_exact(2) {
-            let a = ((pair[0] - 0.5).ceil().max(0.0) as usize).min(w);
-            let b = (((pair[1] - 0.5).floor() + 1.0).max(0.0) as usize).min(w);
-            if a >= b {
-                continue;
-            }
-            (tile_row.1, tile_row.2) = (tile_row.1.min(a), tile_row.2.max(b));
+        for &(a, b) in &s.spans {
             // Interior pixels: the span less the edge pixels.
             let mut at = a;
             for &(ea, eb) in s.edges.iter().filter(|e| e.1 > a && e.0 < b) {
@@ -226,7 +230,6 @@ pub(crate) fn draw(buf: &mut Fragments, cam: &Camera, poly: &ProjectedPolygon, r
             }
         }
         for &(ea, eb) in &s.edges {
-            (tile_row.1, tile_row.2) = (tile_row.1.min(ea), tile_row.2.max(eb));
             for px in ea..eb {
                 let c = polygon_pixel_area(pts, px as f64, py as f64, &mut s.clip);
                 if c <= 0.0 {
@@ -241,5 +244,4 @@ pub(crate) fn draw(buf: &mut Fragments, cam: &Camera, poly: &ProjectedPolygon, r
             }
         }
     }
-    buf.touch(tile_row.0, tile_row.1, tile_row.2);
 }
