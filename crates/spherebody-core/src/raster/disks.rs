@@ -60,7 +60,7 @@ pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fi
                 while bits != 0 {
                     let l = bits.trailing_zeros() as usize;
                     bits &= bits - 1;
-                    edges.push(slot, t0 + l, ty * TILE + r, zs[r][l]);
+                    edges.push(t0 + l, ty * TILE + r, zs[r][l]);
                 }
             }
             if let Some(m) = bound {

@@ -9,46 +9,48 @@ use super::coverage::CircleCoverage;
 use super::ellipse::SphereImage;
 use super::spheres::ellipse_pixel_area;
 
-/// Edge pixels in front at pass 1: (x, y, depth), and each sphere's range of them by its
-/// place in the drawing order.
+/// Edge pixels in front at pass 1: (x, y, depth), sphere after sphere in the drawing order,
+/// and where each sphere's begin (its end is where the next one's begin).
 #[derive(Default)]
 pub(crate) struct Candidates {
     list: Vec<(u32, u32, f32)>,
-    ranges: Vec<(u32, u32)>,
+    starts: Vec<u32>,
     cov: CircleCoverage,
 }
 
 impl Candidates {
     pub fn clear(&mut self) {
         self.list.clear();
-        self.ranges.clear();
+        self.starts.clear();
     }
 
-    /// Starts the candidates of the sphere drawn `slot`-th.
+    /// Starts the candidates of the sphere drawn `slot`-th (every sphere, in order).
     #[inline(always)]
     pub fn begin(&mut self, slot: usize) {
-        let at = self.list.len() as u32;
-        if self.ranges.len() <= slot {
-            self.ranges.resize(slot + 1, (at, at));
-        }
-        self.ranges[slot] = (at, at);
+        debug_assert_eq!(slot, self.starts.len());
+        self.starts.push(self.list.len() as u32);
     }
 
-    /// One candidate of the sphere begun last (`slot`).
+    /// One candidate of the sphere begun last.
     #[inline(always)]
-    pub fn push(&mut self, slot: usize, x: usize, y: usize, z: f32) {
+    pub fn push(&mut self, x: usize, y: usize, z: f32) {
         self.list.push((x as u32, y as u32, z));
-        self.ranges[slot].1 = self.list.len() as u32;
+    }
+
+    /// Sphere `slot`'s candidates.
+    fn range(&self, slot: usize) -> Option<std::ops::Range<usize>> {
+        let a = *self.starts.get(slot)? as usize;
+        Some(a..self.starts.get(slot + 1).map_or(self.list.len(), |&b| b as usize))
     }
 }
 
 /// The exact coverage of sphere `slot`'s candidates still in front.
 #[inline(always)]
 pub(crate) fn draw(buf: &mut Fragments, img: &SphereImage, rank: u32, c: &mut Candidates, slot: usize) {
-    let Some(&(a, b)) = c.ranges.get(slot) else { return };
+    let Some(range) = c.range(slot) else { return };
     let Some(bx) = img.pixel_box(buf.width, buf.height) else { return };
     let mut prepared = false;
-    for k in a as usize..b as usize {
+    for k in range {
         let (px, py, z) = c.list[k];
         let (px, py) = (px as usize, py as usize);
         let i = buf.at(px, py);

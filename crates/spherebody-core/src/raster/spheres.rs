@@ -159,7 +159,7 @@ pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fi
             while front != 0 {
                 let l = front.trailing_zeros() as usize;
                 front &= front - 1;
-                edges.push(slot, t0 + l, py, zs[l]);
+                edges.push(t0 + l, py, zs[l]);
             }
         }
         wrote
