@@ -263,15 +263,26 @@ mod avx2 {
         let far_u = _mm256_mul_ps(_mm256_add_ps(ax, half), _mm256_add_ps(ax, half));
         let near_u = _mm256_max_ps(_mm256_sub_ps(ax, half), zero);
         let (near_u, du2) = (_mm256_mul_ps(near_u, near_u), _mm256_mul_ps(du, du));
+        // The rows' terms (as `DiskTile::row`), eight rows at once.
+        let lanes = _mm256_cvtepi32_ps(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+        let dv = _mm256_add_ps(_mm256_set1_ps(t.v0), lanes);
+        let ay = _mm256_andnot_ps(_mm256_set1_ps(-0.0), dv);
+        let near = _mm256_max_ps(_mm256_sub_ps(ay, half), zero);
+        let far = _mm256_add_ps(ay, half);
+        let mut rows = [[0.0f32; 8]; 4]; // Δv², R² − Δv², far and near squared
+        _mm256_storeu_ps(rows[0].as_mut_ptr(), _mm256_mul_ps(dv, dv));
+        _mm256_storeu_ps(rows[1].as_mut_ptr(), _mm256_sub_ps(rp2, _mm256_mul_ps(dv, dv)));
+        _mm256_storeu_ps(rows[2].as_mut_ptr(), _mm256_mul_ps(far, far));
+        _mm256_storeu_ps(rows[3].as_mut_ptr(), _mm256_mul_ps(near, near));
         let (mut took, mut front, mut bound) = (_mm256_setzero_si256(), [0u8; 8], _mm256_set1_ps(f32::NEG_INFINITY));
         for (r, chunk) in chunks.iter_mut().enumerate().take(8) {
             let d = _mm256_loadu_ps(chunk.depth.as_ptr());
-            let (dv, base, far_v, near_v) = t.row(r);
+            let (dv2, base, far_v, near_v) = (rows[0][r], rows[1][r], rows[2][r], rows[3][r]);
             let (covered, touched) = if t.aa {
                 let covered = _mm256_cmp_ps::<_CMP_LE_OQ>(_mm256_add_ps(far_u, _mm256_set1_ps(far_v)), rp2);
                 (covered, _mm256_cmp_ps::<_CMP_LT_OQ>(_mm256_add_ps(near_u, _mm256_set1_ps(near_v)), rp2))
             } else {
-                let inside = _mm256_cmp_ps::<_CMP_LE_OQ>(_mm256_add_ps(du2, _mm256_set1_ps(dv * dv)), rp2);
+                let inside = _mm256_cmp_ps::<_CMP_LE_OQ>(_mm256_add_ps(du2, _mm256_set1_ps(dv2)), rp2);
                 (inside, inside)
             };
             if _mm256_movemask_ps(touched) == 0 {
