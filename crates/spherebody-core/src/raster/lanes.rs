@@ -296,14 +296,19 @@ mod avx2 {
                     _mm256_sub_ps(_mm256_set1_ps(cz), _mm256_mul_ps(h, _mm256_set1_ps(inv)))
                 }
             };
-            let k = _mm256_loadu_si256(chunk.rank.as_ptr() as *const __m256i);
-            let lower = _mm256_cmpgt_epi32(_mm256_xor_si256(k, flip), rank_flipped);
-            let nearer = _mm256_or_si256(_mm256_castps_si256(_mm256_cmp_ps::<_CMP_LT_OQ>(z, d)), _mm256_and_si256(_mm256_castps_si256(_mm256_cmp_ps::<_CMP_EQ_OQ>(z, d)), lower));
+            let mut nearer = _mm256_castps_si256(_mm256_cmp_ps::<_CMP_LT_OQ>(z, d));
+            let tie = _mm256_cmp_ps::<_CMP_EQ_OQ>(z, d);
+            if _mm256_movemask_ps(tie) != 0 {
+                // As deep: the lower rank is in front (rare, so the ranks are read only then).
+                let k = _mm256_loadu_si256(chunk.rank.as_ptr() as *const __m256i);
+                let lower = _mm256_cmpgt_epi32(_mm256_xor_si256(k, flip), rank_flipped);
+                nearer = _mm256_or_si256(nearer, _mm256_and_si256(_mm256_castps_si256(tie), lower));
+            }
             let take = _mm256_and_si256(nearer, _mm256_castps_si256(covered));
             let d = _mm256_blendv_ps(d, z, _mm256_castsi256_ps(take));
             _mm256_storeu_ps(chunk.depth.as_mut_ptr(), d);
             bound = _mm256_max_ps(bound, d);
-            _mm256_storeu_si256(chunk.rank.as_mut_ptr() as *mut __m256i, _mm256_blendv_epi8(k, ranks, take));
+            _mm256_maskstore_epi32(chunk.rank.as_mut_ptr() as *mut i32, take, ranks);
             took = _mm256_or_si256(took, take);
             if t.aa {
                 let edge = _mm256_andnot_si256(_mm256_castps_si256(covered), _mm256_castps_si256(touched));

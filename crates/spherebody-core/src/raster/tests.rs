@@ -98,3 +98,26 @@ fn a_reused_renderer_draws_each_frame_afresh() {
         }
     }
 }
+
+#[test]
+fn depth_ties_go_the_same_way_in_any_order() {
+    // Every sphere twice, in two colours: every pixel's depth ties, and the rank decides,
+    // whichever copy comes first and whichever form of the loops runs.
+    let spheres = two_bodies();
+    let n = spheres.len();
+    let doubled: Vec<[f64; 4]> = spheres.iter().chain(&spheres).copied().collect();
+    let colors: Vec<[f64; 3]> = (0..2 * n).map(|k| if k < n { [1.0, 0.3, 0.2] } else { [0.2, 0.3, 1.0] }).collect();
+    let swap = |v: &[[f64; 3]]| -> Vec<[f64; 3]> { v[n..].iter().chain(&v[..n]).copied().collect() };
+    let swapped = swap(&colors);
+    let a = Scene { spheres: &doubled, colors: Some(&colors), ..Scene::default() };
+    let b = Scene { spheres: &doubled, colors: Some(&swapped), ..Scene::default() };
+    for cam in cameras() {
+        for mode in SOLID {
+            let want = draw(&mut Renderer::new(), &cam, &a, mode);
+            assert_eq!(differing(&draw(&mut Renderer::new(), &cam, &b, mode), &want), 0, "{mode:?} {}x{}", cam.width, cam.height);
+            assert_eq!(differing(&draw(&mut Renderer::portable(), &cam, &b, mode), &want), 0, "{mode:?} {}x{} portable", cam.width, cam.height);
+            let (red, blue) = want.chunks(4).fold((0, 0), |(r, b), p| (r + (p[0] > 2 * p[2]) as usize, b + (p[2] > 2 * p[0]) as usize));
+            assert!(red > 100 && blue > 100, "{mode:?}: both copies win some pixels ({red} red, {blue} blue)");
+        }
+    }
+}
