@@ -2,6 +2,8 @@
 //! seed's Fig. 3: "the pixel area covered at each disk boundary"), in closed form from the
 //! primitive of √(R² − u²) — no supersampling, no `clamp(r − d + 0.5)` shortcut.
 
+use super::lanes::Simd;
+
 /// arcsin on [−1, 1], correct to about 1e-15: a minimax-free Taylor form on |t| ≤ ½ and the
 /// half-angle identity asin t = π/2 − 2 asin √((1 − t)/2) above. Written out (not libm) so
 /// that every machine draws the same bytes, and without a branch (both arguments are formed
@@ -94,7 +96,7 @@ pub fn disk_rect_area(cx: f64, cy: f64, r: f64, x0: f64, x1: f64, y0: f64, y1: f
 /// (in plain loops without branches, which vectorise), so that each pixel costs four corner
 /// terms of plain arithmetic (the same closed form as `disk_rect_area`).
 #[derive(Default)]
-pub struct CircleCoverage {
+pub(crate) struct CircleCoverage {
     r: f64,
     half_area: f64,
     x0: usize,
@@ -151,9 +153,46 @@ impl CircleCoverage {
 
     /// Covered area of pixel (px, py), which must lie in the prepared box.
     #[inline(always)]
-    pub fn pixel(&self, px: usize, py: usize) -> f64 {
+    pub(crate) fn pixel(&self, simd: Simd, px: usize, py: usize) -> f64 {
         let (i, j) = (px - self.x0, py - self.y0);
+        #[cfg(target_arch = "x86_64")]
+        if simd.avx2() {
+            let (x, gx) = (&self.col_x[i..i + 2], &self.col_g[i..i + 2]);
+            let (y, w, gw) = (&self.row_y[j..j + 2], &self.row_w[j..j + 2], &self.row_g[j..j + 2]);
+            // SAFETY: the CPU has AVX2 (`Simd::detect`); each slice holds two values.
+            return unsafe { avx2::pixel(x, gx, y, w, gw, self.half_area) };
+        }
+        let _ = simd;
         (self.corner(i + 1, j + 1) - self.corner(i, j + 1) - self.corner(i + 1, j) + self.corner(i, j)).clamp(0.0, 1.0)
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use std::arch::x86_64::*;
+
+    /// `CircleCoverage::pixel` with its four corners side by side, operation for operation:
+    /// lanes (i + 1, j + 1), (i, j + 1), (i + 1, j), (i, j) of the columns' [x, gx] and the
+    /// rows' [y, w, gw] at i, i + 1 and j, j + 1.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn pixel(x: &[f64], gx: &[f64], y: &[f64], w: &[f64], gw: &[f64], half_area: f64) -> f64 {
+        let cols = |v: &[f64]| _mm256_permute4x64_pd::<0b0001_0001>(_mm256_castpd128_pd256(_mm_loadu_pd(v.as_ptr())));
+        let rows = |v: &[f64]| _mm256_permute4x64_pd::<0b0000_0101>(_mm256_castpd128_pd256(_mm_loadu_pd(v.as_ptr())));
+        let (x, gx, y, w, gw) = (cols(x), cols(gx), rows(y), rows(w), rows(gw));
+        let select = |c: __m256d, a: __m256d, b: __m256d| _mm256_blendv_pd(b, a, c);
+        let (zero, two) = (_mm256_setzero_pd(), _mm256_set1_pd(2.0));
+        let minus_w = _mm256_sub_pd(zero, w);
+        let gmw = _mm256_sub_pd(_mm256_set1_pd(half_area), gw);
+        let span = _mm256_mul_pd(y, _mm256_add_pd(_mm256_min_pd(x, w), w));
+        let inner = _mm256_sub_pd(_mm256_add_pd(span, select(_mm256_cmp_pd::<_CMP_LT_OQ>(x, w), gx, gw)), gmw);
+        let inner = select(_mm256_cmp_pd::<_CMP_GT_OQ>(x, minus_w), inner, zero);
+        let left = _mm256_mul_pd(two, select(_mm256_cmp_pd::<_CMP_LT_OQ>(x, minus_w), gx, gmw));
+        let right = select(_mm256_cmp_pd::<_CMP_GT_OQ>(x, w), _mm256_mul_pd(two, _mm256_sub_pd(gx, gw)), zero);
+        let c = select(_mm256_cmp_pd::<_CMP_GE_OQ>(y, zero), _mm256_add_pd(_mm256_add_pd(left, inner), right), inner);
+        let mut t = [0.0f64; 4];
+        _mm256_storeu_pd(t.as_mut_ptr(), c);
+        (t[0] - t[1] - t[2] + t[3]).clamp(0.0, 1.0)
     }
 }
 
@@ -362,7 +401,9 @@ mod tests {
             for px in bx.0..bx.1 {
                 for py in bx.2..bx.3 {
                     let direct = disk_rect_area(cx, cy, r, px as f64, px as f64 + 1.0, py as f64, py as f64 + 1.0).min(1.0);
-                    assert!((cov.pixel(px, py) - direct).abs() < 1e-9, "({cx}, {cy}, {r}) at ({px}, {py})");
+                    let plain = cov.pixel(Simd::portable(), px, py);
+                    assert!((plain - direct).abs() < 1e-9, "({cx}, {cy}, {r}) at ({px}, {py})");
+                    assert_eq!(cov.pixel(Simd::detect(), px, py).to_bits(), plain.to_bits(), "both forms, ({cx}, {cy}, {r}) at ({px}, {py})");
                 }
             }
         }

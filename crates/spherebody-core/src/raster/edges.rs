@@ -7,6 +7,7 @@
 use super::buffer::{key, wins, Fragments};
 use super::coverage::CircleCoverage;
 use super::ellipse::SphereImage;
+use super::lanes::Simd;
 use super::spheres::ellipse_pixel_area;
 
 /// Edge pixels in front at pass 1: (x, y, depth), sphere after sphere in the drawing order,
@@ -46,7 +47,7 @@ impl Candidates {
 
 /// The exact coverage of sphere `slot`'s candidates still in front.
 #[inline(always)]
-pub(crate) fn draw(buf: &mut Fragments, img: &SphereImage, rank: u32, c: &mut Candidates, slot: usize) {
+pub(crate) fn draw(buf: &mut Fragments, img: &SphereImage, rank: u32, simd: Simd, c: &mut Candidates, slot: usize) {
     let Some(range) = c.range(slot) else { return };
     let Some(bx) = img.pixel_box(buf.width, buf.height) else { return };
     let mut prepared = false;
@@ -62,7 +63,7 @@ pub(crate) fn draw(buf: &mut Fragments, img: &SphereImage, rank: u32, c: &mut Ca
                 c.cov.prepare(img.center.x, img.center.y, 1.0 / img.l[0], bx);
                 prepared = true;
             }
-            c.cov.pixel(px, py)
+            c.cov.pixel(simd, px, py)
         } else {
             ellipse_pixel_area(img, px, py)
         };

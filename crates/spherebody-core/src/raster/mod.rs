@@ -331,7 +331,7 @@ impl Renderer {
         }
         if fill == Fill::Antialiased {
             for (slot, (img, &rank)) in self.images.iter().zip(&self.image_rank).enumerate() {
-                edges::draw(&mut self.frags, img, rank, &mut self.candidates, slot);
+                edges::draw(&mut self.frags, img, rank, simd, &mut self.candidates, slot);
             }
         }
         resolve::resolve(self, cam, mode, style, out);
