@@ -11,7 +11,7 @@ use super::lanes::Simd;
 use super::spheres::ellipse_pixel_area;
 
 /// Edge pixels in front at pass 1: (x, y, depth), sphere after sphere in the drawing order,
-/// and where each sphere's begin (its end is where the next one's begin).
+/// and where each sphere's candidates begin (they end where the next sphere's begin).
 #[derive(Default)]
 pub(crate) struct Candidates {
     list: Vec<(u32, u32, f32)>,

@@ -258,13 +258,13 @@ mod avx2 {
         let ranks = _mm256_set1_epi32(rank as i32);
         let (half, zero, rp2) = (_mm256_set1_ps(0.5), _mm256_setzero_ps(), _mm256_set1_ps(t.rp2));
         // The lanes' terms, shared by the rows (as `DiskTile::lane`).
-        let du = _mm256_add_ps(_mm256_set1_ps(t.u0), _mm256_cvtepi32_ps(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
+        let lanes = _mm256_cvtepi32_ps(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+        let du = _mm256_add_ps(_mm256_set1_ps(t.u0), lanes);
         let ax = _mm256_andnot_ps(_mm256_set1_ps(-0.0), du);
         let far_u = _mm256_mul_ps(_mm256_add_ps(ax, half), _mm256_add_ps(ax, half));
         let near_u = _mm256_max_ps(_mm256_sub_ps(ax, half), zero);
         let (near_u, du2) = (_mm256_mul_ps(near_u, near_u), _mm256_mul_ps(du, du));
         // The rows' terms (as `DiskTile::row`), eight rows at once.
-        let lanes = _mm256_cvtepi32_ps(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
         let dv = _mm256_add_ps(_mm256_set1_ps(t.v0), lanes);
         let ay = _mm256_andnot_ps(_mm256_set1_ps(-0.0), dv);
         let near = _mm256_max_ps(_mm256_sub_ps(ay, half), zero);
