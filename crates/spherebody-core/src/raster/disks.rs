@@ -56,11 +56,8 @@ pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fi
             let first = buf.at(t0, ty * TILE) / TILE;
             let (bound, front) = disk_tile(simd, &mut buf.chunks[first..first + TILE], &tile, rank, &mut zs);
             for (r, &bits) in front.iter().enumerate() {
-                let mut bits = bits as u32;
-                while bits != 0 {
-                    let l = bits.trailing_zeros() as usize;
-                    bits &= bits - 1;
-                    edges.push(t0 + l, ty * TILE + r, zs[r][l]);
+                if bits != 0 {
+                    edges.push_row(simd, t0, ty * TILE + r, bits, &zs[r]);
                 }
             }
             if let Some(m) = bound {

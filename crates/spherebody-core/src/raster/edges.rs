@@ -10,18 +10,23 @@ use super::ellipse::SphereImage;
 use super::lanes::Simd;
 use super::spheres::ellipse_pixel_area;
 
-/// Edge pixels in front at pass 1: (x, y, depth), sphere after sphere in the drawing order,
-/// and where each sphere's candidates begin (they end where the next sphere's begin).
+/// Edge pixels in front at pass 1: their columns, rows and depths, sphere after sphere in the
+/// drawing order, and where each sphere's candidates begin (they end where the next
+/// sphere's begin).
 #[derive(Default)]
 pub(crate) struct Candidates {
-    list: Vec<(u32, u32, f32)>,
+    xs: Vec<u32>,
+    ys: Vec<u32>,
+    zs: Vec<f32>,
     starts: Vec<u32>,
     cov: CircleCoverage,
 }
 
 impl Candidates {
     pub fn clear(&mut self) {
-        self.list.clear();
+        self.xs.clear();
+        self.ys.clear();
+        self.zs.clear();
         self.starts.clear();
     }
 
@@ -29,19 +34,87 @@ impl Candidates {
     #[inline(always)]
     pub fn begin(&mut self, slot: usize) {
         debug_assert_eq!(slot, self.starts.len());
-        self.starts.push(self.list.len() as u32);
+        self.starts.push(self.xs.len() as u32);
     }
 
     /// One candidate of the sphere begun last.
     #[inline(always)]
     pub fn push(&mut self, x: usize, y: usize, z: f32) {
-        self.list.push((x as u32, y as u32, z));
+        self.xs.push(x as u32);
+        self.ys.push(y as u32);
+        self.zs.push(z);
+    }
+
+    /// The candidates of one tile row of the sphere begun last: the lanes of `bits` from
+    /// column `x0` in row `y`, at depths `zs`; in the AVX2 form packed with one permutation
+    /// (no loop over the lanes, whose count the branch predictor cannot know).
+    #[inline(always)]
+    pub fn push_row(&mut self, simd: Simd, x0: usize, y: usize, bits: u8, zs: &[f32; 8]) {
+        #[cfg(target_arch = "x86_64")]
+        if simd.avx2() {
+            for v in [&mut self.xs, &mut self.ys] {
+                v.reserve(8);
+            }
+            self.zs.reserve(8);
+            // SAFETY: AVX2 is present (`Simd::detect`); each vector has room for eight more
+            // (reserved just above), of which the first `bits.count_ones()` are written.
+            unsafe { avx2::push_row(&mut self.xs, &mut self.ys, &mut self.zs, x0 as u32, y as u32, bits, zs) };
+            return;
+        }
+        let _ = simd;
+        let mut bits = bits as u32;
+        while bits != 0 {
+            let l = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            self.push(x0 + l, y, zs[l]);
+        }
     }
 
     /// Sphere `slot`'s candidates.
     fn range(&self, slot: usize) -> Option<std::ops::Range<usize>> {
         let a = *self.starts.get(slot)? as usize;
-        Some(a..self.starts.get(slot + 1).map_or(self.list.len(), |&b| b as usize))
+        Some(a..self.starts.get(slot + 1).map_or(self.xs.len(), |&b| b as usize))
+    }
+}
+
+/// For each set of lanes (bits), their indices in order, then zeros.
+const PACK: [[u8; 8]; 256] = {
+    let mut t = [[0u8; 8]; 256];
+    let mut m = 0;
+    while m < 256 {
+        let (mut l, mut n) = (0, 0);
+        while l < 8 {
+            if m & (1 << l) != 0 {
+                t[m][n] = l as u8;
+                n += 1;
+            }
+            l += 1;
+        }
+        m += 1;
+    }
+    t
+};
+
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use super::PACK;
+    use std::arch::x86_64::*;
+
+    /// The lanes of `bits` (column x0 + lane, row y, depth zs[lane]) appended in lane order.
+    /// The caller has reserved room for eight more in each vector.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn push_row(xs: &mut Vec<u32>, ys: &mut Vec<u32>, zs: &mut Vec<f32>, x0: u32, y: u32, bits: u8, z: &[f32; 8]) {
+        let order = _mm256_cvtepu8_epi32(_mm_loadl_epi64(PACK[bits as usize].as_ptr() as *const __m128i));
+        let n = xs.len();
+        let columns = _mm256_add_epi32(_mm256_set1_epi32(x0 as i32), order);
+        _mm256_storeu_si256(xs.as_mut_ptr().add(n) as *mut __m256i, columns);
+        _mm256_storeu_si256(ys.as_mut_ptr().add(n) as *mut __m256i, _mm256_set1_epi32(y as i32));
+        _mm256_storeu_ps(zs.as_mut_ptr().add(n), _mm256_permutevar8x32_ps(_mm256_loadu_ps(z.as_ptr()), order));
+        let k = n + bits.count_ones() as usize;
+        xs.set_len(k);
+        ys.set_len(k);
+        zs.set_len(k);
     }
 }
 
@@ -52,8 +125,7 @@ pub(crate) fn draw(buf: &mut Fragments, img: &SphereImage, rank: u32, simd: Simd
     let Some(bx) = img.pixel_box(buf.width, buf.height) else { return };
     let mut prepared = false;
     for k in range {
-        let (px, py, z) = c.list[k];
-        let (px, py) = (px as usize, py as usize);
+        let (px, py, z) = (c.xs[k] as usize, c.ys[k] as usize, c.zs[k]);
         let i = buf.at(px, py);
         if !wins(z, rank, buf.depth(i), buf.rank(i)) {
             continue;
