@@ -116,7 +116,7 @@ fn depth_ties_go_the_same_way_in_any_order() {
             let want = draw(&mut Renderer::new(), &cam, &a, mode);
             assert_eq!(differing(&draw(&mut Renderer::new(), &cam, &b, mode), &want), 0, "{mode:?} {}x{}", cam.width, cam.height);
             assert_eq!(differing(&draw(&mut Renderer::portable(), &cam, &b, mode), &want), 0, "{mode:?} {}x{} portable", cam.width, cam.height);
-            let (red, blue) = want.chunks(4).fold((0, 0), |(r, b), p| (r + (p[0] > 2 * p[2]) as usize, b + (p[2] > 2 * p[0]) as usize));
+            let (red, blue) = want.chunks(4).fold((0, 0), |(r, b), p| (r + (p[0] as u16 > 2 * p[2] as u16) as usize, b + (p[2] as u16 > 2 * p[0] as u16) as usize));
             assert!(red > 100 && blue > 100, "{mode:?}: both copies win some pixels ({red} red, {blue} blue)");
         }
     }
