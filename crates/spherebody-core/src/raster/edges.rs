@@ -39,7 +39,7 @@ impl Candidates {
 
     /// One candidate of the sphere begun last.
     #[inline(always)]
-    pub fn push(&mut self, x: usize, y: usize, z: f32) {
+    fn push(&mut self, x: usize, y: usize, z: f32) {
         self.xs.push(x as u32);
         self.ys.push(y as u32);
         self.zs.push(z);
@@ -52,9 +52,8 @@ impl Candidates {
     pub fn push_row(&mut self, simd: Simd, x0: usize, y: usize, bits: u8, zs: &[f32; 8]) {
         #[cfg(target_arch = "x86_64")]
         if simd.avx2() {
-            for v in [&mut self.xs, &mut self.ys] {
-                v.reserve(8);
-            }
+            self.xs.reserve(8);
+            self.ys.reserve(8);
             self.zs.reserve(8);
             // SAFETY: AVX2 is present (`Simd::detect`); each vector has room for eight more
             // (reserved just above), of which the first `bits.count_ones()` are written.

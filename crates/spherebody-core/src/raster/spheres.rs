@@ -155,11 +155,9 @@ pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fi
             let chunk = &mut buf.chunks[c];
             let won = depth_test(simd, &mut chunk.depth, &mut chunk.rank, &zs, rank, covered | edge, covered);
             wrote |= won & covered != 0;
-            let mut front = won & edge;
-            while front != 0 {
-                let l = front.trailing_zeros() as usize;
-                front &= front - 1;
-                edges.push(t0 + l, py, zs[l]);
+            let front = won & edge;
+            if front != 0 {
+                edges.push_row(simd, t0, py, front as u8, &zs);
             }
         }
         wrote
