@@ -107,8 +107,7 @@ fn depth_ties_go_the_same_way_in_any_order() {
     let n = spheres.len();
     let doubled: Vec<[f64; 4]> = spheres.iter().chain(&spheres).copied().collect();
     let colors: Vec<[f64; 3]> = (0..2 * n).map(|k| if k < n { [1.0, 0.3, 0.2] } else { [0.2, 0.3, 1.0] }).collect();
-    let swap = |v: &[[f64; 3]]| -> Vec<[f64; 3]> { v[n..].iter().chain(&v[..n]).copied().collect() };
-    let swapped = swap(&colors);
+    let swapped: Vec<[f64; 3]> = colors[n..].iter().chain(&colors[..n]).copied().collect();
     let a = Scene { spheres: &doubled, colors: Some(&colors), ..Scene::default() };
     let b = Scene { spheres: &doubled, colors: Some(&swapped), ..Scene::default() };
     for cam in cameras() {
