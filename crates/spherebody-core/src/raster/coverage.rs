@@ -93,56 +93,66 @@ pub fn disk_rect_area(cx: f64, cy: f64, r: f64, x0: f64, x1: f64, y0: f64, y1: f
 
 /// Exact pixel coverage of one circle, with the primitive G(x) = ∫₋ᵣˣ √(r² − u²) du
 /// evaluated once per pixel column boundary and once per row boundary of the circle's box
-/// (in plain loops without branches, which vectorise), so that each pixel costs four corner
-/// terms of plain arithmetic (the same closed form as `disk_rect_area`).
+/// (in one plain loop without branches, which vectorises), so that each pixel costs four
+/// corner terms of plain arithmetic (the same closed form as `disk_rect_area`).
 #[derive(Default)]
 pub(crate) struct CircleCoverage {
     r: f64,
     half_area: f64,
     x0: usize,
     y0: usize,
-    /// At column boundaries x0, x0 + 1, …: x − cx and G(x − cx).
-    col_x: Vec<f64>,
-    col_g: Vec<f64>,
-    /// At row boundaries y0, y0 + 1, …: y − cy, w = √(r² − y²) and G(w).
+    /// Where the rows' values begin in `arg` and `g` (the columns' count, padded).
+    nx: usize,
+    /// At column boundaries x0, x0 + 1, …: x − cx, then (from `nx`) at row boundaries y0,
+    /// y0 + 1, …: w = √(r² − y²). Each part is padded with zeros to whole groups of four, so
+    /// that the loops over them have no scalar remainder.
+    arg: Vec<f64>,
+    /// G of each argument.
+    g: Vec<f64>,
+    /// At row boundaries: y − cy.
     row_y: Vec<f64>,
-    row_w: Vec<f64>,
-    row_g: Vec<f64>,
 }
 
 impl CircleCoverage {
     /// Prepares the pixel squares [x0, x1) × [y0, y1) for the circle at (cx, cy), radius r.
+    ///
+    /// G(x) = ½ (a √(r² − a²) + r² asin(a / r)) + ¼ π r², a = x clamped to [−r, r], written so
+    /// that each value costs two square roots and no division (they share one unit, which
+    /// bounds these loops): a / r as a · (1 / r), and at a row boundary, where the argument
+    /// is w = √(r² − y²), √(r² − w²) = |y| and asin(w / r) = π/2 − asin(|y| / r).
     #[inline(always)]
     pub fn prepare(&mut self, cx: f64, cy: f64, r: f64, (x0, x1, y0, y1): (usize, usize, usize, usize)) {
         (self.r, self.x0, self.y0) = (r, x0, y0);
         self.half_area = 0.5 * std::f64::consts::PI * r * r;
-        let (nx, ny) = (x1 - x0 + 1, y1 - y0 + 1);
-        for v in [&mut self.col_x, &mut self.col_g] {
-            v.resize(nx, 0.0);
-        }
-        for v in [&mut self.row_y, &mut self.row_w, &mut self.row_g] {
-            v.resize(ny, 0.0);
-        }
-        for (k, x) in self.col_x.iter_mut().enumerate() {
-            *x = (x0 + k) as f64 - cx;
-        }
-        for (g, &x) in self.col_g.iter_mut().zip(&self.col_x) {
-            *g = half_disk(x, r);
-        }
+        let (quarter, ir, rr) = (0.25 * std::f64::consts::PI * r * r, 1.0 / r, r * r);
+        let (nx, ny) = ((x1 - x0 + 1).next_multiple_of(4), (y1 - y0 + 1).next_multiple_of(4));
+        self.nx = nx;
+        self.row_y.resize(ny, 0.0);
+        self.arg.resize(nx + ny, 0.0);
+        self.g.resize(nx + ny, 0.0);
         for (k, y) in self.row_y.iter_mut().enumerate() {
             *y = (y0 + k) as f64 - cy;
         }
-        for (w, &y) in self.row_w.iter_mut().zip(&self.row_y) {
-            *w = (r * r - y * y).max(0.0).sqrt();
+        let (cols, rows) = self.arg.split_at_mut(nx);
+        let (g_cols, g_rows) = self.g.split_at_mut(nx);
+        for (k, x) in cols.iter_mut().enumerate() {
+            *x = (x0 + k) as f64 - cx;
         }
-        for (g, &w) in self.row_g.iter_mut().zip(&self.row_w) {
-            *g = half_disk(w, r);
+        for (g, &x) in g_cols.iter_mut().zip(cols.iter()) {
+            let t = (x * ir).max(-1.0).min(1.0);
+            let s = r * (1.0 - t * t).max(0.0).sqrt();
+            *g = 0.5 * (x.max(-r).min(r) * s + rr * asin(t)) + quarter;
+        }
+        for ((g, w), &y) in g_rows.iter_mut().zip(rows.iter_mut()).zip(&self.row_y) {
+            *w = (rr - y * y).max(0.0).sqrt();
+            let ay = y.abs().min(r);
+            *g = 0.5 * (*w * ay + rr * (std::f64::consts::FRAC_PI_2 - asin(ay * ir))) + quarter;
         }
     }
 
     #[inline(always)]
     fn corner(&self, i: usize, j: usize) -> f64 {
-        let (x, gx, y, w, gw) = (self.col_x[i], self.col_g[i], self.row_y[j], self.row_w[j], self.row_g[j]);
+        let (x, gx, y, w, gw) = (self.arg[i], self.g[i], self.row_y[j], self.arg[self.nx + j], self.g[self.nx + j]);
         // No special cases: beyond the disk w = 0 and G is clamped, which gives the same
         // values; every choice is a select (no data-dependent branch).
         let gmw = self.half_area - gw; // G(−w)
@@ -157,8 +167,9 @@ impl CircleCoverage {
         let (i, j) = (px - self.x0, py - self.y0);
         #[cfg(target_arch = "x86_64")]
         if simd.avx2() {
-            let (x, gx) = (&self.col_x[i..i + 2], &self.col_g[i..i + 2]);
-            let (y, w, gw) = (&self.row_y[j..j + 2], &self.row_w[j..j + 2], &self.row_g[j..j + 2]);
+            let (x, gx) = (&self.arg[i..i + 2], &self.g[i..i + 2]);
+            let (w, gw) = (&self.arg[self.nx + j..self.nx + j + 2], &self.g[self.nx + j..self.nx + j + 2]);
+            let y = &self.row_y[j..j + 2];
             // SAFETY: the CPU has AVX2 (`Simd::detect`); each slice holds two values.
             return unsafe { avx2::pixel(x, gx, y, w, gw, self.half_area) };
         }
