@@ -7,12 +7,13 @@
 use super::buffer::{Partials, NO_RANK, TILE};
 use super::lanes::Simd;
 
-/// What colours plain pixels: per rank the colour's channels, and the depth cue
-/// g(z) = near + (far − near) · clamp((z − z_near) / span, 0, 1).
+/// What colours pixels: per rank the colour's channels and the part (segment) of its item,
+/// and the depth cue g(z) = near + (far − near) · clamp((z − z_near) / span, 0, 1).
 pub(crate) struct Palette {
     pub red: Vec<f32>,
     pub green: Vec<f32>,
     pub blue: Vec<f32>,
+    pub part: Vec<u32>,
     pub z_near: f32,
     pub span: f32,
     pub near: f32,
@@ -118,9 +119,9 @@ pub(crate) fn plain_pixels(simd: Simd, p: &Palette, depth: &[f32; TILE], ranks: 
 /// RGBA8 of the eight pixels of row `py` from column `px0` when they are not all plain,
 /// where the lanes can do it: empty pixels (the background), plain ones (as `plain_pixels`,
 /// or `shaded_pixels` with `shading`) and those with one partial fragment (composited over
-/// the opaque fragment or the background, as the general rule in `resolve` does). Returns
-/// the lanes left for that rule (several partial fragments; every lane with one in the
-/// portable form).
+/// the opaque fragment or the background, as the general rule in `resolve` does) or two
+/// (grouped by part as that rule does). Returns the lanes left for that rule (three or
+/// more partial fragments; every lane with one in the portable form).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn edge_pixels(
@@ -138,7 +139,7 @@ pub(crate) fn edge_pixels(
 ) -> u32 {
     let n = p.red.len();
     #[cfg(target_arch = "x86_64")]
-    if simd.avx2() && n > 0 && p.green.len() == n && p.blue.len() == n && shading.is_none_or(|s| s.covers(n)) && slots.iter().all(|&s| (s as usize) <= pool.len()) {
+    if simd.avx2() && n > 0 && p.green.len() == n && p.blue.len() == n && p.part.len() == n && shading.is_none_or(|s| s.covers(n)) && slots.iter().all(|&s| (s as usize) <= pool.len()) {
         // SAFETY: AVX2 is present; every slot indexes the pool and every table has the
         // palette's length (checked just above), and the ranks are clamped to it there; `out`
         // holds 32 bytes (the slice index below panics otherwise).
@@ -291,32 +292,63 @@ mod avx2 {
         let key0 = std::mem::offset_of!(Partials, keys);
         let count = gather(std::mem::offset_of!(Partials, count));
         let (rank_p, ordered_p) = (gather(key0), gather(key0 + 4));
-        let a = _mm256_castsi256_ps(gather(std::mem::offset_of!(Partials, cover)));
-        let single = _mm256_and_si256(has, _mm256_cmpeq_epi32(count, _mm256_set1_epi32(1)));
+        let mut a = _mm256_castsi256_ps(gather(std::mem::offset_of!(Partials, cover)));
+        let mut single = _mm256_and_si256(has, _mm256_cmpeq_epi32(count, _mm256_set1_epi32(1)));
         // In front of the opaque fragment: its key below the opaque one's (depth bits ordered
         // as `buffer::key`, then the rank; an empty pixel's +∞ and NO_RANK lose to any).
         let bz = _mm256_castps_si256(z);
         let ordered_o = _mm256_xor_si256(bz, _mm256_or_si256(_mm256_srai_epi32::<31>(bz), flip));
         let below = |x: __m256i, y: __m256i| _mm256_cmpgt_epi32(_mm256_xor_si256(y, flip), _mm256_xor_si256(x, flip));
-        let front = _mm256_and_si256(single, _mm256_or_si256(below(ordered_p, ordered_o), _mm256_and_si256(_mm256_cmpeq_epi32(ordered_p, ordered_o), below(rank_p, k))));
-        // The partial fragment's depth back from its ordered bits (`buffer::key_depth`).
-        let positive = _mm256_cmpgt_epi32(zero, ordered_p);
-        let z_p = _mm256_castsi256_ps(_mm256_blendv_epi8(_mm256_xor_si256(ordered_p, ones), _mm256_andnot_si256(flip, ordered_p), positive));
+        let in_front = |ordered: __m256i, rank: __m256i| _mm256_or_si256(below(ordered, ordered_o), _mm256_and_si256(_mm256_cmpeq_epi32(ordered, ordered_o), below(rank, k)));
+        let last = _mm256_set1_epi32(p.red.len() as i32 - 1);
+        // The partial fragments' depths back from their ordered bits (`buffer::key_depth`).
+        let depth_of = |o: __m256i| _mm256_castsi256_ps(_mm256_blendv_epi8(_mm256_xor_si256(o, ones), _mm256_andnot_si256(flip, o), _mm256_cmpgt_epi32(zero, o)));
+        // Two partial fragments (the second, keys[1], behind the first): as one when the
+        // second is behind the opaque fragment, or of the first's part (a group: the larger
+        // coverage, the first's colour); else each over what is behind it (`two`).
+        let pair = _mm256_and_si256(has, _mm256_cmpeq_epi32(count, _mm256_set1_epi32(2)));
+        let mut second = None;
+        if _mm256_movemask_epi8(pair) != 0 {
+            let gather2 = |field: usize| _mm256_mask_i32gather_epi32::<1>(zero, base, at(field), pair);
+            let (rank_q, ordered_q) = (gather2(key0 + 8), gather2(key0 + 12));
+            let a_q = _mm256_castsi256_ps(gather2(std::mem::offset_of!(Partials, cover) + 4));
+            let part = |rank: __m256i| _mm256_i32gather_epi32::<4>(p.part.as_ptr() as *const i32, _mm256_min_epu32(rank, last));
+            let behind_q = _mm256_and_si256(pair, in_front(ordered_q, rank_q));
+            let same = _mm256_cmpeq_epi32(part(rank_p), part(rank_q));
+            a = _mm256_blendv_ps(a, _mm256_max_ps(a, a_q), _mm256_castsi256_ps(_mm256_and_si256(behind_q, same)));
+            single = _mm256_or_si256(single, pair);
+            let two = _mm256_andnot_si256(same, behind_q);
+            if _mm256_movemask_epi8(two) != 0 {
+                let kq = _mm256_min_epu32(_mm256_and_si256(two, rank_q), last);
+                second = Some((two, kq, a_q, _mm256_blendv_ps(z, depth_of(ordered_q), _mm256_castsi256_ps(two))));
+            }
+        }
+        let front = _mm256_and_si256(single, in_front(ordered_p, rank_p));
+        let z_p = depth_of(ordered_p);
 
         // Ranks in the palette (they all are; the clamp keeps the gathers in bounds whatever).
-        let last = _mm256_set1_epi32(p.red.len() as i32 - 1);
         let (k0, kp) = (_mm256_min_epu32(_mm256_andnot_si256(none, k), last), _mm256_min_epu32(_mm256_and_si256(front, rank_p), last));
         // The colour factors under and over: the cue, or the shaded mode's.
-        let (g, g_p) = match sh {
-            None => (cue(p, z), cue(p, z_p)),
-            Some(sh) => (lit(p, sh, k0, None, z, px0, py), lit(p, sh, kp, None, z_p, px0, py)),
+        let factor = |k: __m256i, z: __m256| match sh {
+            None => cue(p, z),
+            Some(sh) => lit(p, sh, k, None, z, px0, py),
         };
+        let (g, g_p) = (factor(k0, z), factor(kp, z_p));
+        let g_q = second.map(|(two, kq, a_q, z_q)| (two, kq, a_q, factor(kq, z_q)));
         let t = _mm256_sub_ps(_mm256_set1_ps(1.0), a);
         let front_ps = _mm256_castsi256_ps(front);
         let channel = |table: &[f32], bg: f32| {
             let under = _mm256_blendv_ps(_mm256_mul_ps(_mm256_i32gather_ps::<4>(table.as_ptr(), k0), g), _mm256_set1_ps(bg), _mm256_castsi256_ps(none));
             let over = _mm256_mul_ps(_mm256_i32gather_ps::<4>(table.as_ptr(), kp), g_p);
-            channel_u8(_mm256_blendv_ps(under, _mm256_add_ps(_mm256_mul_ps(a, over), _mm256_mul_ps(t, under)), front_ps))
+            let mut c = _mm256_add_ps(_mm256_mul_ps(a, over), _mm256_mul_ps(t, under));
+            if let Some((two, kq, a_q, g_q)) = g_q {
+                // The general rule's order: acc = a·over + (t·a_q)·over_q, then + t(1 − a_q)·under.
+                let over_q = _mm256_mul_ps(_mm256_i32gather_ps::<4>(table.as_ptr(), kq), g_q);
+                let acc = _mm256_add_ps(_mm256_mul_ps(a, over), _mm256_mul_ps(_mm256_mul_ps(t, a_q), over_q));
+                let both = _mm256_add_ps(acc, _mm256_mul_ps(_mm256_mul_ps(t, _mm256_sub_ps(_mm256_set1_ps(1.0), a_q)), under));
+                c = _mm256_blendv_ps(c, both, _mm256_castsi256_ps(two));
+            }
+            channel_u8(_mm256_blendv_ps(under, c, front_ps))
         };
         let (r, g, b) = (channel(&p.red, bg[0]), channel(&p.green, bg[1]), channel(&p.blue, bg[2]));
         let px = _mm256_or_si256(_mm256_or_si256(r, _mm256_slli_epi32::<8>(g)), _mm256_or_si256(_mm256_slli_epi32::<16>(b), _mm256_set1_epi32(0xff00_0000u32 as i32)));
