@@ -101,9 +101,10 @@ pub(crate) fn shaded_pixels(simd: Simd, p: &Palette, shading: &Shading, depth: &
 #[inline(always)]
 pub(crate) fn plain_pixels(simd: Simd, p: &Palette, depth: &[f32; TILE], ranks: &[u32; TILE], out: &mut [u8]) {
     #[cfg(target_arch = "x86_64")]
-    if simd.avx2() && ranks.iter().all(|&k| (k as usize) < p.red.len()) {
-        // SAFETY: AVX2 is present; every rank indexes the palette (checked just above); `out`
-        // holds 32 bytes (the slice index below panics otherwise).
+    if simd.avx2() && !p.red.is_empty() && p.green.len() == p.red.len() && p.blue.len() == p.red.len() {
+        // SAFETY: AVX2 is present; the channels have one length (checked just above), to
+        // which the ranks are clamped there; `out` holds 32 bytes (the slice index below
+        // panics otherwise).
         unsafe { avx2::plain_pixels(p, depth, ranks, &mut out[..4 * TILE]) };
         return;
     }
@@ -114,6 +115,25 @@ pub(crate) fn plain_pixels(simd: Simd, p: &Palette, depth: &[f32; TILE], ranks: 
         let px = [(p.red[k] * g * 255.0 + 0.5) as u8, (p.green[k] * g * 255.0 + 0.5) as u8, (p.blue[k] * g * 255.0 + 0.5) as u8, 255];
         out[4 * l..4 * l + 4].copy_from_slice(&px);
     }
+}
+
+/// Which lanes of a tile row are plain (an opaque fragment, no partial one) and which have
+/// anything (either), as bits.
+#[inline(always)]
+pub(crate) fn row_lanes(simd: Simd, ranks: &[u32; TILE], slots: &[u32; TILE]) -> (u32, u32) {
+    #[cfg(target_arch = "x86_64")]
+    if simd.avx2() {
+        // SAFETY: AVX2 is present; the arrays are eight lanes.
+        return unsafe { avx2::row_lanes(ranks, slots) };
+    }
+    let _ = simd;
+    let (mut plain, mut busy) = (0u32, 0u32);
+    for l in 0..TILE {
+        let (partial, opaque) = (slots[l] != 0, ranks[l] != NO_RANK);
+        plain |= ((opaque & !partial) as u32) << l;
+        busy |= ((partial | opaque) as u32) << l;
+    }
+    (plain, busy)
 }
 
 /// RGBA8 of the eight pixels of row `py` from column `px0` when they are not all plain,
@@ -365,6 +385,17 @@ mod avx2 {
         let t = _mm256_div_ps(_mm256_sub_ps(z, _mm256_set1_ps(p.z_near)), _mm256_set1_ps(p.span));
         let t = _mm256_min_ps(_mm256_max_ps(t, _mm256_setzero_ps()), _mm256_set1_ps(1.0));
         let g = _mm256_add_ps(_mm256_set1_ps(p.near), _mm256_mul_ps(_mm256_set1_ps(p.far - p.near), t));
-        store_rgba(out, _mm256_loadu_si256(ranks.as_ptr() as *const __m256i), p, g);
+        // Ranks in the palette (they all are; the clamp keeps the gathers in bounds whatever).
+        let k = _mm256_min_epu32(_mm256_loadu_si256(ranks.as_ptr() as *const __m256i), _mm256_set1_epi32(p.red.len() as i32 - 1));
+        store_rgba(out, k, p, g);
+    }
+
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn row_lanes(ranks: &[u32; 8], slots: &[u32; 8]) -> (u32, u32) {
+        let zero = _mm256_setzero_si256();
+        let none = _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(_mm256_loadu_si256(ranks.as_ptr() as *const __m256i), _mm256_set1_epi32(-1)))) as u32;
+        let free = _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(_mm256_loadu_si256(slots.as_ptr() as *const __m256i), zero))) as u32;
+        (!none & free & 0xff, !(none & free) & 0xff)
     }
 }

@@ -3,9 +3,9 @@
 //! behind). Grey level by depth (the seed's depth cueing: closer lighter); in the shaded mode,
 //! Lambert lighting from the per-pixel normal (free on a sphere, the plane's on a polygon).
 
-use super::buffer::{key_depth, key_rank, EMPTY, NO_RANK, PARTIALS, TILE};
+use super::buffer::{key_depth, key_rank, EMPTY, PARTIALS, TILE};
 use super::camera::{Camera, Projection};
-use super::colour_lanes::{edge_pixels, plain_pixels, shaded_pixels, Palette, Shading};
+use super::colour_lanes::{edge_pixels, plain_pixels, row_lanes, shaded_pixels, Palette, Shading};
 use super::{Item, Mode, Renderer, Style};
 use glam::DVec3;
 
@@ -119,13 +119,7 @@ pub(super) fn resolve(r: &Renderer, cam: &Camera, mode: Mode, style: &Style, out
                 }
                 let ranks = &f.chunks[i / TILE].rank;
                 let slots: &[u32; TILE] = f.slot[i..i + TILE].try_into().expect("tile row");
-                // Lanes with an opaque fragment and no partial one (plain), and lanes with anything.
-                let (mut plain_lanes, mut busy) = (0u32, 0u32);
-                for l in 0..TILE {
-                    let (partial, opaque) = (slots[l] != 0, ranks[l] != NO_RANK);
-                    plain_lanes |= ((opaque & !partial) as u32) << l;
-                    busy |= ((partial | opaque) as u32) << l;
-                }
+                let (plain_lanes, busy) = row_lanes(simd, ranks, slots);
                 if busy == 0 {
                     fill(row, bg_px);
                     continue;
