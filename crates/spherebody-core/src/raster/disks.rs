@@ -55,10 +55,12 @@ pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fi
             let tile = DiskTile { u0: (t0 as f64 + 0.5 - cx) as f32, v0: ((ty * TILE) as f64 + 0.5 - cy) as f32, rp2: (rp * rp) as f32, depth, aa };
             let first = buf.at(t0, ty * TILE) / TILE;
             let (bound, front) = disk_tile(simd, &mut buf.chunks[first..first + TILE], &tile, rank, &mut zs);
-            for (r, &bits) in front.iter().enumerate() {
-                if bits != 0 {
-                    edges.push_row(simd, t0, ty * TILE + r, bits, &zs[r]);
-                }
+            // The rows with edges in front (one loop turn each, not a branch per row).
+            let mut rows = u64::from_le_bytes(front);
+            while rows != 0 {
+                let r = rows.trailing_zeros() as usize / 8;
+                edges.push_row(simd, t0, ty * TILE + r, front[r], &zs[r]);
+                rows &= !(0xff << (8 * r));
             }
             if let Some(m) = bound {
                 buf.set_tile_max(ty * buf.tiles_x + tx, m);
