@@ -130,16 +130,17 @@ pub struct Renderer {
     images: Vec<SphereImage>,
     /// Input index of each image.
     sphere_of: Vec<usize>,
-    /// Scratch for that ordering: (front depth, image), and the images and indices before.
-    by_depth: Vec<(f64, u32)>,
-    unsorted: (Vec<SphereImage>, Vec<usize>),
+    /// Scratch for that ordering: (front depth as ordered bits, geometry hash, sphere), and
+    /// per input sphere its colour and camera-frame centre.
+    by_depth: Vec<(u64, u64, u32)>,
+    colors_in: Vec<[f64; 3]>,
+    centres: Vec<DVec3>,
     projected: Vec<ProjectedPolygon>,
     /// By rank: the item and its base colour.
     items: Vec<(Item, [f64; 3])>,
     /// The part (segment) of the item of each rank (polygons: a part of their own each).
     part_of_rank: Vec<u32>,
-    /// Rank of each image, and of each projected polygon.
-    image_rank: Vec<u32>,
+    /// Rank of each projected polygon (an image's rank is its place in the drawing order).
     polygon_rank: Vec<u32>,
     /// Depth range of the scene, for depth cueing.
     depth_range: (f64, f64),
@@ -201,47 +202,43 @@ impl Renderer {
     /// Projects the scene and ranks its items (shared by raster and SVG output).
     fn prepare(&mut self, cam: &Camera, scene: &Scene, style: &Style) -> Result<()> {
         check(cam, scene, style)?;
-        self.images.clear();
-        self.sphere_of.clear();
-        for (k, s) in scene.spheres.iter().enumerate() {
-            if s.iter().all(|v| v.is_finite()) && s[3] > 0.0 {
-                let c = cam.camera_from_world.transform_point3(DVec3::new(s[0], s[1], s[2]));
-                if let Some(img) = SphereImage::new(cam, c, s[3]) {
-                    self.images.push(img);
-                    self.sphere_of.push(k);
-                }
-            }
-        }
-        self.by_depth.clear();
-        self.by_depth.extend(self.images.iter().enumerate().map(|(i, s)| (s.c.z - s.r, i as u32)));
-        self.by_depth.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        std::mem::swap(&mut self.images, &mut self.unsorted.0);
-        std::mem::swap(&mut self.sphere_of, &mut self.unsorted.1);
-        self.images.clear();
-        self.sphere_of.clear();
-        for &(_, i) in &self.by_depth {
-            self.images.push(self.unsorted.0[i as usize]);
-            self.sphere_of.push(self.unsorted.1[i as usize]);
-        }
         let [r, g, b] = style.background;
         let contrast = if 0.3 * r + 0.59 * g + 0.11 * b > 0.5 { [0.0; 3] } else { [1.0; 3] };
         let body = style.body_color.unwrap_or(contrast);
-        let mut color: Vec<[f64; 3]> = self.sphere_of.iter().map(|&k| scene.colors.map_or(body, |c| c[k])).collect();
+        let n = scene.spheres.len();
+        self.colors_in.clear();
+        self.colors_in.extend((0..n).map(|k| scene.colors.map_or(body, |c| c[k])));
         for &(k, c) in &style.highlight {
-            if let Some(i) = self.sphere_of.iter().position(|&s| s == k) {
-                color[i] = c;
+            self.colors_in[k] = c;
+        }
+        // The drawing order, which is also each sphere's rank: the nearest front point first,
+        // ties by geometry and colour (so that it does not depend on the input order).
+        self.centres.resize(n, DVec3::ZERO);
+        self.by_depth.clear();
+        for (k, s) in scene.spheres.iter().enumerate() {
+            if s.iter().all(|v| v.is_finite()) && s[3] > 0.0 {
+                let c = cam.camera_from_world.transform_point3(DVec3::new(s[0], s[1], s[2]));
+                let front = (c.z - s[3]).to_bits();
+                let ordered = if front >> 63 == 1 { !front } else { front | 1 << 63 };
+                self.centres[k] = c;
+                self.by_depth.push((ordered, geometry_hash(s, self.colors_in[k]), k as u32));
             }
         }
-        let mut order: Vec<(u64, usize)> = self.sphere_of.iter().enumerate().map(|(i, &k)| (geometry_hash(&scene.spheres[k], color[i]), i)).collect();
-        order.sort_unstable();
+        self.by_depth.sort_unstable();
+        self.images.clear();
+        self.sphere_of.clear();
         self.items.clear();
-        self.image_rank.resize(self.images.len(), 0);
-        for (rank, &(_, i)) in order.iter().enumerate() {
-            self.image_rank[i] = rank as u32;
-            self.items.push((Item::Sphere { image: i }, color[i]));
-        }
         self.part_of_rank.clear();
-        self.part_of_rank.extend(order.iter().map(|&(_, i)| scene.parts.map_or(i as u32, |p| p[self.sphere_of[i]])));
+        for &(_, _, k) in &self.by_depth {
+            let k = k as usize;
+            if let Some(img) = SphereImage::new(cam, self.centres[k], scene.spheres[k][3]) {
+                let rank = self.images.len();
+                self.part_of_rank.push(scene.parts.map_or(rank as u32, |p| p[k]));
+                self.items.push((Item::Sphere { image: rank }, self.colors_in[k]));
+                self.images.push(img);
+                self.sphere_of.push(k);
+            }
+        }
         self.projected.clear();
         self.polygon_rank.clear();
         let outer = polygons::outer_edges(scene.polygons);
@@ -319,7 +316,8 @@ impl Renderer {
         // the order).
         self.candidates.clear();
         let simd = self.simd;
-        for (slot, (img, &rank)) in self.images.iter().zip(&self.image_rank).enumerate() {
+        for (slot, img) in self.images.iter().enumerate() {
+            let rank = slot as u32;
             if img.is_orthographic() {
                 disks::draw_covered(&mut self.frags, img, rank, fill, simd, &mut self.candidates, slot);
             } else {
@@ -330,8 +328,8 @@ impl Renderer {
             polygons::draw(&mut self.frags, cam, p, rank, mode == Mode::Disks, fill == Fill::Antialiased, &mut self.poly);
         }
         if fill == Fill::Antialiased {
-            for (slot, (img, &rank)) in self.images.iter().zip(&self.image_rank).enumerate() {
-                edges::draw(&mut self.frags, img, rank, simd, &mut self.candidates, slot);
+            for (slot, img) in self.images.iter().enumerate() {
+                edges::draw(&mut self.frags, img, slot as u32, simd, &mut self.candidates, slot);
             }
         }
         resolve::resolve(self, cam, mode, style, out);
@@ -348,11 +346,11 @@ impl Renderer {
         let mut lines = std::mem::take(&mut self.lines);
         if mode == Mode::Circles {
             for (i, img) in self.images.iter().enumerate() {
-                lines.ring(img, self.cue(style, img.c.z), self.image_rank[i]);
+                lines.ring(img, self.cue(style, img.c.z), i as u32);
             }
         } else {
             for run in self.outline_runs(cam, scene) {
-                let rank = self.image_rank[run.sphere];
+                let rank = run.sphere as u32;
                 for (k, pair) in run.points.windows(2).enumerate() {
                     lines.segment(pair[0], pair[1], self.cue(style, run.depths[k]), rank);
                 }

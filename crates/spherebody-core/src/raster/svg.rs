@@ -27,14 +27,14 @@ pub(super) fn write(r: &Renderer, cam: &Camera, scene: &Scene, mode: Mode, style
     if mode == Mode::Circles {
         for (i, img) in r.images.iter().enumerate() {
             let (c, a, b, angle) = img.axes();
-            let color = rgb(style, r.items[r.image_rank[i] as usize].1, r.cue(style, img.c.z));
+            let color = rgb(style, r.items[i].1, r.cue(style, img.c.z));
             let rotate = if (a - b).abs() > 1e-9 * a { format!(r#" transform="rotate({angle:.3} {:.3} {:.3})""#, c.x, c.y) } else { String::new() };
             elements.push((img.c.z, format!(r#"<ellipse class="sphere" cx="{:.3}" cy="{:.3}" rx="{a:.3}" ry="{b:.3}"{rotate} fill="none" stroke="{color}" stroke-width="1"/>"#, c.x, c.y)));
         }
     } else {
         for run in r.outline_runs(cam, scene) {
             let z = run.depths.iter().sum::<f64>() / run.depths.len() as f64;
-            let color = rgb(style, r.items[r.image_rank[run.sphere] as usize].1, r.cue(style, z));
+            let color = rgb(style, r.items[run.sphere].1, r.cue(style, z));
             let mut points: Vec<String> = run.points.iter().map(|q| format!("{:.2},{:.2}", q.x, q.y)).collect();
             if run.closed {
                 points.push(points[0].clone());
