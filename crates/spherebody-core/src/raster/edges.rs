@@ -120,7 +120,7 @@ mod avx2 {
 /// The exact coverage of sphere `slot`'s candidates still in front.
 #[inline(always)]
 pub(crate) fn draw(buf: &mut Fragments, img: &SphereImage, rank: u32, simd: Simd, c: &mut Candidates, slot: usize) {
-    let Some(range) = c.range(slot) else { return };
+    let Some(range) = c.range(slot).filter(|r| !r.is_empty()) else { return };
     let Some(bx) = img.pixel_box(buf.width, buf.height) else { return };
     let mut prepared = false;
     for k in range {
