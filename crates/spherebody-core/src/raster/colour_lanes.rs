@@ -159,10 +159,11 @@ pub(crate) fn edge_pixels(
 ) -> u32 {
     let n = p.red.len();
     #[cfg(target_arch = "x86_64")]
-    if simd.avx2() && n > 0 && p.green.len() == n && p.blue.len() == n && p.part.len() == n && shading.is_none_or(|s| s.covers(n)) && slots.iter().all(|&s| (s as usize) <= pool.len()) {
-        // SAFETY: AVX2 is present; every slot indexes the pool and every table has the
-        // palette's length (checked just above), and the ranks are clamped to it there; `out`
-        // holds 32 bytes (the slice index below panics otherwise).
+    if simd.avx2() && n > 0 && p.green.len() == n && p.blue.len() == n && p.part.len() == n && shading.is_none_or(|s| s.covers(n)) && pool.len() < i32::MAX as usize / std::mem::size_of::<Partials>() {
+        // SAFETY: AVX2 is present; every table has the palette's length and the pool's byte
+        // offsets fit an i32 (checked just above); there the ranks are clamped to the palette
+        // and the slots to the pool; `out` holds 32 bytes (the slice index below panics
+        // otherwise).
         return unsafe { avx2::edge_pixels(p, shading, depth, ranks, slots, pool, bg, bg_px, (px0, py), &mut out[..4 * TILE]) };
     }
     let _ = bg;
@@ -301,7 +302,8 @@ mod avx2 {
         let (zero, ones, flip) = (_mm256_setzero_si256(), _mm256_set1_epi32(-1), _mm256_set1_epi32(i32::MIN));
         let k = _mm256_loadu_si256(ranks.as_ptr() as *const __m256i);
         let z = _mm256_loadu_ps(depth.as_ptr());
-        let s = _mm256_loadu_si256(slots.as_ptr() as *const __m256i);
+        // Slots in the pool (they all are; the clamp keeps the gathers in bounds whatever).
+        let s = _mm256_min_epu32(_mm256_loadu_si256(slots.as_ptr() as *const __m256i), _mm256_set1_epi32(pool.len() as i32));
         let none = _mm256_cmpeq_epi32(k, ones);
         let has = _mm256_xor_si256(_mm256_cmpeq_epi32(s, zero), ones);
         // Byte offsets of the lanes' entries in the pool (slot − 1 entries in).
