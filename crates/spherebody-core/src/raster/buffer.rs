@@ -226,18 +226,26 @@ impl Fragments {
 
     /// A partially covering fragment at pixel index `i`. A count above PARTIALS marks a
     /// pixel with overflow entries.
-    #[inline]
+    #[inline(always)]
     pub fn partial(&mut self, i: usize, key: u64, coverage: f32) {
         if key >= self.opaque_key(i) {
             return;
         }
         if self.slot[i] == 0 {
+            // The pixel's first (most edge pixels have one): inline, the rest out of line.
             let mut p = Partials { count: 1, keys: [EMPTY; PARTIALS], cover: [0.0; PARTIALS] };
             (p.keys[0], p.cover[0]) = (key, coverage);
             self.partials.push(p);
             self.slot[i] = self.partials.len() as u32;
             return;
         }
+        self.another_partial(i, key, coverage);
+    }
+
+    /// `partial` where pixel `i` has some already: kept in key order, the farthest beyond
+    /// PARTIALS going to the overflow list.
+    #[inline(never)]
+    fn another_partial(&mut self, i: usize, key: u64, coverage: f32) {
         let p = &mut self.partials[self.slot[i] as usize - 1];
         let n = p.count as usize;
         let kept = n.min(PARTIALS);
