@@ -335,11 +335,11 @@ mod avx2 {
             let (rank_q, ordered_q) = (gather2(key0 + 8), gather2(key0 + 12));
             let a_q = _mm256_castsi256_ps(gather2(std::mem::offset_of!(Partials, cover) + 4));
             let part = |rank: __m256i| _mm256_i32gather_epi32::<4>(p.part.as_ptr() as *const i32, _mm256_min_epu32(rank, last));
-            let behind_q = _mm256_and_si256(pair, in_front(ordered_q, rank_q));
+            let q_in_front = _mm256_and_si256(pair, in_front(ordered_q, rank_q));
             let same = _mm256_cmpeq_epi32(part(rank_p), part(rank_q));
-            a = _mm256_blendv_ps(a, _mm256_max_ps(a, a_q), _mm256_castsi256_ps(_mm256_and_si256(behind_q, same)));
+            a = _mm256_blendv_ps(a, _mm256_max_ps(a, a_q), _mm256_castsi256_ps(_mm256_and_si256(q_in_front, same)));
             single = _mm256_or_si256(single, pair);
-            let two = _mm256_andnot_si256(same, behind_q);
+            let two = _mm256_andnot_si256(same, q_in_front);
             if _mm256_movemask_epi8(two) != 0 {
                 let kq = _mm256_min_epu32(_mm256_and_si256(two, rank_q), last);
                 second = Some((two, kq, a_q, _mm256_blendv_ps(z, depth_of(ordered_q), _mm256_castsi256_ps(two))));
