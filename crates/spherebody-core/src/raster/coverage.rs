@@ -93,8 +93,8 @@ pub fn disk_rect_area(cx: f64, cy: f64, r: f64, x0: f64, x1: f64, y0: f64, y1: f
 
 /// Exact pixel coverage of one circle, with the primitive G(x) = ∫₋ᵣˣ √(r² − u²) du
 /// evaluated once per pixel column boundary and once per row boundary of the circle's box
-/// (in one plain loop without branches, which vectorises), so that each pixel costs four
-/// corner terms of plain arithmetic (the same closed form as `disk_rect_area`).
+/// (in plain loops without branches, which vectorise), so that each pixel costs four corner
+/// terms of plain arithmetic (the same closed form as `disk_rect_area`).
 #[derive(Default)]
 pub(crate) struct CircleCoverage {
     r: f64,
@@ -104,7 +104,7 @@ pub(crate) struct CircleCoverage {
     /// Where the rows' values begin in `arg` and `g` (the columns' count, padded).
     nx: usize,
     /// At column boundaries x0, x0 + 1, …: x − cx, then (from `nx`) at row boundaries y0,
-    /// y0 + 1, …: w = √(r² − y²). Each part is padded with zeros to whole groups of four, so
+    /// y0 + 1, …: w = √(r² − y²). Each part runs on past the box to whole groups of four, so
     /// that the loops over them have no scalar remainder.
     arg: Vec<f64>,
     /// G of each argument.
