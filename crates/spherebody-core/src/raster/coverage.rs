@@ -4,10 +4,10 @@
 
 use super::lanes::Simd;
 
-/// arcsin on [−1, 1], correct to about 1e-15: a minimax-free Taylor form on |t| ≤ ½ and the
-/// half-angle identity asin t = π/2 − 2 asin √((1 − t)/2) above. Written out (not libm) so
-/// that every machine draws the same bytes, and without a branch (both arguments are formed
-/// and one series evaluated), so that loops over many values vectorise.
+/// arcsin on [−1, 1], correct to about 1.2e-15: a polynomial on |t| ≤ ½ and the half-angle
+/// identity asin t = π/2 − 2 asin √((1 − t)/2) above. Written out (not libm) so that every
+/// machine draws the same bytes, and without a branch (both arguments are formed and one
+/// polynomial evaluated), so that loops over many values vectorise.
 #[inline(always)]
 pub fn asin(t: f64) -> f64 {
     let a = t.abs().min(1.0);
@@ -15,9 +15,9 @@ pub fn asin(t: f64) -> f64 {
     let small = |x: f64| {
         let y = x * x;
         let (y2, y4) = (y * y, y * y * y * y);
-        let c = &ASIN_SERIES;
+        let c = &ASIN_POLY;
         let mut acc = [0.0f64; 4];
-        for k in (0..6).rev() {
+        for k in (0..ASIN_POLY.len() / 4).rev() {
             for (j, v) in acc.iter_mut().enumerate() {
                 *v = *v * y4 + c[4 * k + j];
             }
@@ -29,19 +29,25 @@ pub fn asin(t: f64) -> f64 {
     select(high, std::f64::consts::FRAC_PI_2 - 2.0 * p, p).copysign(t)
 }
 
-/// Taylor coefficients of asin x / x in x²: (2n)! / (4ⁿ (n!)² (2n + 1)); 24 terms reach
-/// 1e-16 on |x| ≤ ½.
-const ASIN_SERIES: [f64; 24] = {
-    let mut c = [0.0; 24];
-    let mut term = 1.0;
-    let mut n = 0;
-    while n < 24 {
-        c[n] = term / (2 * n + 1) as f64;
-        term *= ((2 * n + 1) as f64) / ((2 * n + 2) as f64);
-        n += 1;
-    }
-    c
-};
+/// asin x / x as a polynomial in y = x² on x ≤ ½, 1 + y · g(y): g of degree 10 is the
+/// least-squares fit to (asin √y / √y − 1) / y at 400 Chebyshev nodes of [0, ¼] (numpy
+/// `chebfit`, then to powers of y). Its error is within rounding of f64 (the test checks
+/// 4e-15 against the library's asin over [−1, 1]); the Taylor series needs 24 terms for as
+/// much, so this halves the arithmetic of the coverage tables and of the ellipse's arcs.
+const ASIN_POLY: [f64; 12] = [
+    1.0,
+    0.16666666666666033,
+    0.07499999999863305,
+    0.04464285750967826,
+    0.030381918954508282,
+    0.02237299832343572,
+    0.017337140012668166,
+    0.014142737322791487,
+    0.010274492176471611,
+    0.015508915705220488,
+    -0.006959290239743624,
+    0.027991634722644997,
+];
 
 /// ∫ √(R² − u²) du from −R to `a` (clamped to [−R, R]).
 #[inline(always)]
