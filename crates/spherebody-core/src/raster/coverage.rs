@@ -31,9 +31,10 @@ pub fn asin(t: f64) -> f64 {
 
 /// asin x / x as a polynomial in y = x² on x ≤ ½, 1 + y · g(y): g of degree 10 is the
 /// least-squares fit to (asin √y / √y − 1) / y at 400 Chebyshev nodes of [0, ¼] (numpy
-/// `chebfit`, then to powers of y). Its error is within rounding of f64 (the test checks
-/// 4e-15 against the library's asin over [−1, 1]); the Taylor series needs 24 terms for as
-/// much, so this halves the arithmetic of the coverage tables and of the ellipse's arcs.
+/// `chebfit`, then to powers of y). With the half-angle step, `asin` is then within 1.2e-15
+/// of the library's over [−1, 1] (the test allows 4e-15); the Taylor series needs 24 terms
+/// for about as much (4.4e-16), so this halves the arithmetic of the coverage tables and of
+/// the ellipse's arcs.
 const ASIN_POLY: [f64; 12] = [
     1.0,
     0.16666666666666033,
