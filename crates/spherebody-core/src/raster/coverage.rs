@@ -53,9 +53,17 @@ const ASIN_POLY: [f64; 12] = [
 /// ∫ √(R² − u²) du from −R to `a` (clamped to [−R, R]).
 #[inline(always)]
 pub fn half_disk(a: f64, r: f64) -> f64 {
-    let a = a.max(-r).min(r);
-    let s = (r * r - a * a).max(0.0).sqrt();
-    0.5 * (a * s + r * r * asin(a / r)) + 0.25 * std::f64::consts::PI * r * r
+    primitive(a, r, 1.0 / r)
+}
+
+/// `half_disk` given `ir` = 1 / r: ½ (a √(r² − a²) + r² asin(a / r)) + ¼ π r² with a / r as
+/// a · ir and √(r² − a²) as r √(1 − (a / r)²), so that a loop over many values (the coverage
+/// tables) divides nothing (division and square root share one unit, which bounds it).
+#[inline(always)]
+fn primitive(x: f64, r: f64, ir: f64) -> f64 {
+    let t = (x * ir).max(-1.0).min(1.0);
+    let s = r * (1.0 - t * t).max(0.0).sqrt();
+    0.5 * (x.max(-r).min(r) * s + r * r * asin(t)) + 0.25 * std::f64::consts::PI * r * r
 }
 
 /// ∫ √(R² − u²) du over [a, b] ∩ [−R, R].
@@ -123,10 +131,9 @@ pub(crate) struct CircleCoverage {
 impl CircleCoverage {
     /// Prepares the pixel squares [x0, x1) × [y0, y1) for the circle at (cx, cy), radius r.
     ///
-    /// G(x) = ½ (a √(r² − a²) + r² asin(a / r)) + ¼ π r², a = x clamped to [−r, r], written so
-    /// that each value costs two square roots and no division (they share one unit, which
-    /// bounds these loops): a / r as a · (1 / r), and at a row boundary, where the argument
-    /// is w = √(r² − y²), √(r² − w²) = |y| and asin(w / r) = π/2 − asin(|y| / r).
+    /// Each value of G costs two square roots and no division (they share one unit, which
+    /// bounds these loops): at a column boundary `primitive`, and at a row boundary, where
+    /// the argument is w = √(r² − y²), √(r² − w²) = |y| and asin(w / r) = π/2 − asin(|y| / r).
     #[inline(always)]
     pub fn prepare(&mut self, cx: f64, cy: f64, r: f64, (x0, x1, y0, y1): (usize, usize, usize, usize)) {
         (self.r, self.x0, self.y0) = (r, x0, y0);
@@ -146,9 +153,7 @@ impl CircleCoverage {
             *x = (x0 + k) as f64 - cx;
         }
         for (g, &x) in g_cols.iter_mut().zip(cols.iter()) {
-            let t = (x * ir).max(-1.0).min(1.0);
-            let s = r * (1.0 - t * t).max(0.0).sqrt();
-            *g = 0.5 * (x.max(-r).min(r) * s + rr * asin(t)) + quarter;
+            *g = primitive(x, r, ir);
         }
         for ((g, w), &y) in g_rows.iter_mut().zip(rows.iter_mut()).zip(&self.row_y) {
             *w = (rr - y * y).max(0.0).sqrt();
