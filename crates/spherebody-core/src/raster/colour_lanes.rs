@@ -81,9 +81,11 @@ impl Shading {
 #[inline(always)]
 pub(crate) fn shaded_pixels(simd: Simd, p: &Palette, shading: &Shading, depth: &[f32; TILE], ranks: &[u32; TILE], px0: usize, py: usize, out: &mut [u8]) {
     #[cfg(target_arch = "x86_64")]
-    if simd.avx2() && ranks.iter().all(|&k| (k as usize) < p.red.len() && (k as usize) < shading.cx.len()) {
-        // SAFETY: AVX2 is present; every rank indexes the tables (checked just above); `out`
-        // holds 32 bytes (the slice index below panics otherwise).
+    let n = p.red.len();
+    if simd.avx2() && n > 0 && p.green.len() == n && p.blue.len() == n && shading.covers(n) {
+        // SAFETY: AVX2 is present; every table has the palette's length (checked just
+        // above), to which the ranks are clamped there; `out` holds 32 bytes (the slice index
+        // below panics otherwise).
         unsafe { avx2::shaded_pixels(p, shading, depth, ranks, px0, py, &mut out[..4 * TILE]) };
         return;
     }
@@ -192,9 +194,10 @@ mod avx2 {
     #[target_feature(enable = "avx2")]
     #[allow(clippy::too_many_arguments)]
     pub(super) unsafe fn shaded_pixels(p: &Palette, sh: &Shading, depth: &[f32; 8], ranks: &[u32; 8], px0: usize, py: usize, out: &mut [u8]) {
-        let k = _mm256_loadu_si256(ranks.as_ptr() as *const __m256i);
-        let first = ranks[0] as usize;
-        let uniform = ranks.iter().all(|&r| r as usize == first).then_some(first);
+        // Ranks in the palette (they all are; the clamp keeps the gathers in bounds whatever).
+        let k = _mm256_min_epu32(_mm256_loadu_si256(ranks.as_ptr() as *const __m256i), _mm256_set1_epi32(p.red.len() as i32 - 1));
+        let first = _mm256_cvtsi256_si32(k);
+        let uniform = (_mm256_movemask_epi8(_mm256_cmpeq_epi32(k, _mm256_set1_epi32(first))) == -1).then_some(first as u32 as usize);
         let lit = lit(p, sh, k, uniform, _mm256_loadu_ps(depth.as_ptr()), px0, py);
         store_rgba(out, k, p, lit);
     }
