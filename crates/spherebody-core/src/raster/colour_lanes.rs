@@ -9,18 +9,18 @@ use super::lanes::Simd;
 
 /// What colours pixels: per rank the colour's channels and the part (segment) of its item,
 /// and the depth cue g(z) = near + (far − near) · clamp((z − z_near) / span, 0, 1).
-pub(crate) struct Palette {
+pub(crate) struct Palette<'a> {
     pub red: Vec<f32>,
     pub green: Vec<f32>,
     pub blue: Vec<f32>,
-    pub part: Vec<u32>,
+    pub part: &'a [u32],
     pub z_near: f32,
     pub span: f32,
     pub near: f32,
     pub far: f32,
 }
 
-impl Palette {
+impl Palette<'_> {
     #[inline(always)]
     pub fn cue(&self, z: f32) -> f32 {
         self.near + (self.far - self.near) * ((z - self.z_near) / self.span).clamp(0.0, 1.0)
