@@ -12,22 +12,28 @@ use super::ellipse::SphereImage;
 use super::lanes::{disk_tile, DiskDepth, DiskTile, Simd};
 use super::spheres::{depth_margin, Fill};
 
-/// The nearest depth an orthographic sphere has over the pixel squares of tile (tx, ty),
-/// less a margin for the rounding of the per-pixel f32 depths; None when it misses them.
+/// Whether an orthographic sphere can be in front somewhere over the pixel squares of tile
+/// (tx, ty), whose opaque depths are at most `bound`: it reaches them, and its nearest depth
+/// there, c_z − √h² · inv less a margin for the rounding of the per-pixel f32 depths, is not
+/// beyond the bound. Compared without the square root (a ≤ √h² · inv with a = c_z − margin −
+/// bound: always when a ≤ 0, the bound +∞ included; else a² ≤ h² inv²), since every tile of
+/// the sphere's box asks.
 #[inline(always)]
-fn tile_nearest(img: &SphereImage, fill: Fill, tx: usize, ty: usize) -> Option<f64> {
+fn tile_reached(img: &SphereImage, fill: Fill, tx: usize, ty: usize, bound: f32) -> bool {
     let rp = 1.0 / img.l[0];
     let (x0, y0) = ((tx * TILE) as f64, (ty * TILE) as f64);
     let qx = img.center.x.clamp(x0, x0 + TILE as f64) - img.center.x;
     let qy = img.center.y.clamp(y0, y0 + TILE as f64) - img.center.y;
     let h2 = rp * rp - qx * qx - qy * qy;
     if !(h2 > 0.0) {
-        return None;
+        return false;
     }
     if fill == Fill::Constant {
-        return Some((img.c.z - img.r) as f32 as f64);
+        return (img.c.z - img.r) as f32 <= bound;
     }
-    Some(img.c.z - h2.sqrt() * (img.r * img.l[0]) - depth_margin(img))
+    let a = img.c.z - depth_margin(img) - bound as f64;
+    let inv = img.r * img.l[0];
+    a <= 0.0 || a * a <= h2 * (inv * inv)
 }
 
 /// Pass 1 of an orthographic sphere; `slot` is its place in the drawing order.
@@ -46,20 +52,20 @@ pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fi
     let mut zs = [[0.0f32; TILE]; TILE];
     for ty in y0 / TILE..=(y1 - 1) / TILE {
         for tx in x0 / TILE..=(x1 - 1) / TILE {
-            match tile_nearest(img, fill, tx, ty) {
-                Some(z) if z <= buf.tile_max[ty * buf.tiles_x + tx] as f64 => {}
-                _ => continue,
+            if !tile_reached(img, fill, tx, ty, buf.tile_max[ty * buf.tiles_x + tx]) {
+                continue;
             }
             let t0 = tx * TILE;
             buf.touch_tile(ty * buf.tiles_x + tx);
             let tile = DiskTile { u0: (t0 as f64 + 0.5 - cx) as f32, v0: ((ty * TILE) as f64 + 0.5 - cy) as f32, rp2: (rp * rp) as f32, depth, aa };
             let first = buf.at(t0, ty * TILE) / TILE;
-            let (bound, front) = disk_tile(simd, &mut buf.chunks[first..first + TILE], &tile, rank, &mut zs);
+            let chunks = (&mut buf.chunks[first..first + TILE]).try_into().expect("a tile's rows");
+            let (bound, front) = disk_tile(simd, chunks, &tile, rank, &mut zs);
             // The rows with edges in front (one loop turn each, not a branch per row).
-            let mut rows = u64::from_le_bytes(front);
+            let mut rows = front;
             while rows != 0 {
                 let r = rows.trailing_zeros() as usize / 8;
-                edges.push_row(simd, t0, ty * TILE + r, front[r], &zs[r]);
+                edges.push_row(simd, t0, ty * TILE + r, (front >> (8 * r)) as u8, &zs[r]);
                 rows &= !(0xff << (8 * r));
             }
             if let Some(m) = bound {

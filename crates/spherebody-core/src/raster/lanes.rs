@@ -177,15 +177,15 @@ pub(crate) fn depth_test(simd: Simd, depth: &mut [f32; TILE], ranks: &mut [u32; 
 /// per row the bits of the edge pixels (touched, not covered) in front, with the sphere's
 /// depth in `zs` for the rows that have some.
 #[inline(always)]
-pub(crate) fn disk_tile(simd: Simd, chunks: &mut [Chunk], t: &DiskTile, rank: u32, zs: &mut [[f32; TILE]; TILE]) -> (Option<f32>, [u8; TILE]) {
+pub(crate) fn disk_tile(simd: Simd, chunks: &mut [Chunk; TILE], t: &DiskTile, rank: u32, zs: &mut [[f32; TILE]; TILE]) -> (Option<f32>, u64) {
     #[cfg(target_arch = "x86_64")]
     if simd.avx2 {
         // SAFETY: the CPU has AVX2 (`Simd::detect`).
         return unsafe { avx2::disk_tile(chunks, t, rank, zs) };
     }
     let _ = simd;
-    let (mut took, mut front, mut bound) = (false, [0u8; TILE], f32::NEG_INFINITY);
-    for (r, chunk) in chunks.iter_mut().enumerate().take(TILE) {
+    let (mut took, mut front, mut bound) = (false, 0u64, f32::NEG_INFINITY);
+    for (r, chunk) in chunks.iter_mut().enumerate() {
         for l in 0..TILE {
             let (covered, touched, z) = t.lane(r, l);
             let nearer = z < chunk.depth[l] || (z == chunk.depth[l] && rank < chunk.rank[l]);
@@ -194,7 +194,7 @@ pub(crate) fn disk_tile(simd: Simd, chunks: &mut [Chunk], t: &DiskTile, rank: u3
                 chunk.rank[l] = rank;
                 took = true;
             } else if nearer && touched && t.aa {
-                front[r] |= 1 << l;
+                front |= 1 << (8 * r + l);
             }
             zs[r][l] = z;
             bound = if chunk.depth[l] > bound { chunk.depth[l] } else { bound };
@@ -252,7 +252,7 @@ mod avx2 {
 
     #[inline]
     #[target_feature(enable = "avx2")]
-    pub(super) unsafe fn disk_tile(chunks: &mut [Chunk], t: &DiskTile, rank: u32, zs: &mut [[f32; 8]; 8]) -> (Option<f32>, [u8; 8]) {
+    pub(super) unsafe fn disk_tile(chunks: &mut [Chunk; 8], t: &DiskTile, rank: u32, zs: &mut [[f32; 8]; 8]) -> (Option<f32>, u64) {
         let flip = _mm256_set1_epi32(i32::MIN);
         let rank_flipped = _mm256_set1_epi32((rank ^ 0x8000_0000) as i32);
         let ranks = _mm256_set1_epi32(rank as i32);
@@ -274,8 +274,10 @@ mod avx2 {
         _mm256_storeu_ps(rows[1].as_mut_ptr(), _mm256_sub_ps(rp2, _mm256_mul_ps(dv, dv)));
         _mm256_storeu_ps(rows[2].as_mut_ptr(), _mm256_mul_ps(far, far));
         _mm256_storeu_ps(rows[3].as_mut_ptr(), _mm256_mul_ps(near, near));
-        let (mut took, mut front, mut bound) = (_mm256_setzero_si256(), [0u8; 8], _mm256_set1_ps(f32::NEG_INFINITY));
-        for (r, chunk) in chunks.iter_mut().enumerate().take(8) {
+        let (mut took, mut front, mut bound) = (_mm256_setzero_si256(), 0u64, _mm256_set1_ps(f32::NEG_INFINITY));
+        // One row; written out eight times (fixed rows: no loop counter, no bounds checks,
+        // and the edge bits gathered in a register).
+        let mut row = |r: usize, chunk: &mut Chunk, zr: &mut [f32; 8]| {
             let d = _mm256_loadu_ps(chunk.depth.as_ptr());
             let (dv2, base, far_v, near_v) = (rows[0][r], rows[1][r], rows[2][r], rows[3][r]);
             let (covered, touched) = if t.aa {
@@ -287,7 +289,7 @@ mod avx2 {
             };
             if _mm256_movemask_ps(touched) == 0 {
                 bound = _mm256_max_ps(bound, d);
-                continue;
+                return;
             }
             let z = match t.depth {
                 DiskDepth::Constant(z) => _mm256_set1_ps(z),
@@ -312,10 +314,20 @@ mod avx2 {
             took = _mm256_or_si256(took, take);
             if t.aa {
                 let edge = _mm256_andnot_si256(_mm256_castps_si256(covered), _mm256_castps_si256(touched));
-                front[r] = _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_and_si256(nearer, edge))) as u8;
-                _mm256_storeu_ps(zs[r].as_mut_ptr(), z);
+                front |= (_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_and_si256(nearer, edge))) as u64) << (8 * r);
+                _mm256_storeu_ps(zr.as_mut_ptr(), z);
             }
-        }
+        };
+        let [c0, c1, c2, c3, c4, c5, c6, c7] = chunks;
+        let [z0, z1, z2, z3, z4, z5, z6, z7] = zs;
+        row(0, c0, z0);
+        row(1, c1, z1);
+        row(2, c2, z2);
+        row(3, c3, z3);
+        row(4, c4, z4);
+        row(5, c5, z5);
+        row(6, c6, z6);
+        row(7, c7, z7);
         if _mm256_testz_si256(took, took) != 0 {
             return (None, front);
         }
