@@ -1,7 +1,7 @@
 //! Native timing of drawing the posed default body (no Python):
 //! `cargo run --release --example render_timing -- [mode] [repeats] [filter]`. Prints the median per
 //! frame (and the tenth percentile, steadier on a busy machine) for 640×480 and 1920×1080,
-//! orthographic and perspective, body framed to the height.
+//! orthographic (the scene and camera of `bench/render_bench.py`) and perspective.
 
 use glam::DVec3;
 use spherebody_core::anthro::{default_body, BodyOptions};
@@ -20,16 +20,27 @@ fn main() {
     p.rotation = sample_pose(&m, 7);
     let mut st = State::new(&m, 0).expect("state");
     st.update(&m, &p, None, true).expect("pose");
-    let scene = Scene { spheres: &st.spheres, ..Scene::default() };
-    let (eye, target) = (DVec3::new(4.0, -1.5, 1.2), DVec3::new(0.0, 0.0, 0.9));
+    // The benchmark's scene (bench/render_bench.py): the body's segments as the parts, and a
+    // camera from (6, −2, 0.5) m off the centre of its bounds, framing its height.
+    let parts: Vec<u32> = m.levels[st.level()].segment.iter().map(|&s| s as u32).collect();
+    let adjacent: Vec<(u32, u32)> = (0..m.n_joints()).map(|j| (m.joint_parent[j] as u32, m.joint_child[j] as u32)).collect();
+    let scene = Scene { spheres: &st.spheres, parts: Some(&parts), adjacent_parts: &adjacent, ..Scene::default() };
+    let (lo, hi) = st.spheres.iter().fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), s| {
+        let c = DVec3::new(s[0], s[1], s[2]);
+        (lo.min(c), hi.max(c))
+    });
+    let (lo, hi) = (lo - 0.15, hi + 0.15);
+    let (target, offset) = (0.5 * (lo + hi), DVec3::new(6.0, -2.0, 0.5));
     for (w, h) in [(640, 480), (1920, 1080)] {
+        let extent = (hi.z - lo.z).max((hi.y - lo.y) * h as f64 / w as f64) * 1.05;
         for perspective in [false, true] {
-            let (fov, ortho) = if perspective { (Some(30f64.to_radians()), None) } else { (None, Some(2.1)) };
+            // In perspective, the field of view that frames the same height at the target.
+            let (fov, ortho) = if perspective { (Some(2.0 * (0.5 * extent / offset.length()).atan()), None) } else { (None, Some(extent)) };
             let label = format!("{w}x{h} {}", if perspective { "perspective " } else { "orthographic" });
             if !label.contains(&only) {
                 continue;
             }
-            let cam = Camera::look_at(eye, target, DVec3::Z, w, h, fov, ortho).expect("camera");
+            let cam = Camera::look_at(target + offset, target, DVec3::Z, w, h, fov, ortho).expect("camera");
             let mut r = Renderer::new();
             let mut out = vec![0u8; w * h * 4];
             let mut times: Vec<f64> = (0..repeats)
