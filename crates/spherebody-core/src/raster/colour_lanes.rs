@@ -14,6 +14,9 @@ pub(crate) struct Palette<'a> {
     pub green: Vec<f32>,
     pub blue: Vec<f32>,
     pub part: &'a [u32],
+    /// Every rank has one colour (a body without colours or highlights): the lanes broadcast
+    /// it instead of gathering it.
+    pub one_colour: bool,
     pub z_near: f32,
     pub span: f32,
     pub near: f32,
@@ -259,7 +262,7 @@ mod avx2 {
         // One rank over the eight lanes (inside a sphere's image): its colour broadcast, not
         // gathered.
         let first = _mm256_cvtsi256_si32(k);
-        let one = _mm256_movemask_epi8(_mm256_cmpeq_epi32(k, _mm256_set1_epi32(first))) == -1;
+        let one = p.one_colour || _mm256_movemask_epi8(_mm256_cmpeq_epi32(k, _mm256_set1_epi32(first))) == -1;
         let channel = |table: &[f32]| {
             let c = if one { _mm256_set1_ps(table[first as u32 as usize]) } else { _mm256_i32gather_ps::<4>(table.as_ptr(), k) };
             let v = _mm256_add_ps(_mm256_mul_ps(_mm256_mul_ps(c, factor), _mm256_set1_ps(255.0)), _mm256_set1_ps(0.5));
@@ -362,13 +365,14 @@ mod avx2 {
         let g_q = second.map(|(two, kq, a_q, z_q)| (two, kq, a_q, factor(kq, z_q)));
         let t = _mm256_sub_ps(_mm256_set1_ps(1.0), a);
         let front_ps = _mm256_castsi256_ps(front);
+        let colour = |table: &[f32], k: __m256i| if p.one_colour { _mm256_set1_ps(table[0]) } else { _mm256_i32gather_ps::<4>(table.as_ptr(), k) };
         let channel = |table: &[f32], bg: f32| {
-            let under = _mm256_blendv_ps(_mm256_mul_ps(_mm256_i32gather_ps::<4>(table.as_ptr(), k0), g), _mm256_set1_ps(bg), _mm256_castsi256_ps(none));
-            let over = _mm256_mul_ps(_mm256_i32gather_ps::<4>(table.as_ptr(), kp), g_p);
+            let under = _mm256_blendv_ps(_mm256_mul_ps(colour(table, k0), g), _mm256_set1_ps(bg), _mm256_castsi256_ps(none));
+            let over = _mm256_mul_ps(colour(table, kp), g_p);
             let mut c = _mm256_add_ps(_mm256_mul_ps(a, over), _mm256_mul_ps(t, under));
             if let Some((two, kq, a_q, g_q)) = g_q {
                 // The general rule's order: acc = a·over + (t·a_q)·over_q, then + t(1 − a_q)·under.
-                let over_q = _mm256_mul_ps(_mm256_i32gather_ps::<4>(table.as_ptr(), kq), g_q);
+                let over_q = _mm256_mul_ps(colour(table, kq), g_q);
                 let acc = _mm256_add_ps(_mm256_mul_ps(a, over), _mm256_mul_ps(_mm256_mul_ps(t, a_q), over_q));
                 let both = _mm256_add_ps(acc, _mm256_mul_ps(_mm256_mul_ps(t, _mm256_sub_ps(_mm256_set1_ps(1.0), a_q)), under));
                 c = _mm256_blendv_ps(c, both, _mm256_castsi256_ps(two));
