@@ -254,10 +254,12 @@ impl Fragments {
             Some((key, coverage))
         } else {
             let last = (kept == PARTIALS).then(|| (p.keys[PARTIALS - 1], p.cover[PARTIALS - 1]));
-            let end = kept.min(PARTIALS - 1);
-            p.keys.copy_within(at..end, at + 1);
-            p.cover.copy_within(at..end, at + 1);
-            (p.keys[at], p.cover[at]) = (key, coverage);
+            // Inserted at `at`, the later ones one place on (slots past `kept` are empty, so
+            // moving them changes nothing); written slot by slot, not as a call to memmove.
+            let (keys, cover) = (p.keys, p.cover);
+            for j in at..PARTIALS {
+                (p.keys[j], p.cover[j]) = if j == at { (key, coverage) } else { (keys[j - 1], cover[j - 1]) };
+            }
             last
         };
         p.count += 1;
