@@ -12,33 +12,48 @@ use super::ellipse::SphereImage;
 use super::lanes::{disk_tile, DiskDepth, DiskTile, Simd};
 use super::spheres::{depth_margin, Fill};
 
-/// Whether an orthographic sphere can be in front somewhere over the pixel squares of tile
-/// (tx, ty), whose opaque depths are at most `bound`: it reaches them, and its nearest depth
-/// there, c_z − √h² · inv less a margin for the rounding of the per-pixel f32 depths, is not
-/// beyond the bound. Compared without the square root (a ≤ √h² · inv with a = c_z − margin −
-/// bound: always when a ≤ 0, the bound +∞ included; else a² ≤ h² inv²), since every tile of
-/// the sphere's box asks.
+/// Which tiles of tile row `ty`, from column `tx0` (up to 64), an orthographic sphere can be
+/// in front somewhere over, as bits: it reaches the tile's pixel squares, and its nearest
+/// depth there, c_z − √h² · inv less a margin for the rounding of the per-pixel f32 depths, is
+/// not beyond the tile's bound (its largest opaque depth). Compared without the square root
+/// (a ≤ √h² · inv with a = c_z − margin − bound: always when a ≤ 0, the bound +∞ included;
+/// else a² ≤ h² inv²) and without branches, so that a row of tiles costs the loop over its
+/// bits rather than a guess per tile.
 #[inline(always)]
-fn tile_reached(img: &SphereImage, fill: Fill, tx: usize, ty: usize, bound: f32) -> bool {
+fn tiles_reached(img: &SphereImage, fill: Fill, tx0: usize, ty: usize, bounds: &[f32]) -> u64 {
     let rp = 1.0 / img.l[0];
-    let (x0, y0) = ((tx * TILE) as f64, (ty * TILE) as f64);
-    let qx = img.center.x.clamp(x0, x0 + TILE as f64) - img.center.x;
+    let y0 = (ty * TILE) as f64;
     let qy = img.center.y.clamp(y0, y0 + TILE as f64) - img.center.y;
-    let h2 = rp * rp - qx * qx - qy * qy;
-    if !(h2 > 0.0) {
-        return false;
+    let row = rp * rp - qy * qy;
+    let (near, inv) = (img.c.z - depth_margin(img), img.r * img.l[0]);
+    let constant = (img.c.z - img.r) as f32;
+    let mut bits = 0u64;
+    for (k, &bound) in bounds.iter().enumerate().take(64) {
+        let x0 = ((tx0 + k) * TILE) as f64;
+        let qx = img.center.x.clamp(x0, x0 + TILE as f64) - img.center.x;
+        let h2 = row - qx * qx;
+        let in_front = if fill == Fill::Constant {
+            constant <= bound
+        } else {
+            let a = near - bound as f64;
+            (a <= 0.0) | (a * a <= h2 * (inv * inv))
+        };
+        bits |= (((h2 > 0.0) & in_front) as u64) << k;
     }
-    if fill == Fill::Constant {
-        return (img.c.z - img.r) as f32 <= bound;
-    }
-    let a = img.c.z - depth_margin(img) - bound as f64;
-    let inv = img.r * img.l[0];
-    a <= 0.0 || a * a <= h2 * (inv * inv)
+    bits
 }
 
 /// Pass 1 of an orthographic sphere; `slot` is its place in the drawing order.
 #[inline(always)]
-pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fill: Fill, simd: Simd, edges: &mut Candidates, slot: usize) {
+pub(crate) fn draw_covered(
+    buf: &mut Fragments,
+    img: &SphereImage,
+    rank: u32,
+    fill: Fill,
+    simd: Simd,
+    edges: &mut Candidates,
+    slot: usize,
+) {
     edges.begin(slot);
     let Some((x0, x1, y0, y1)) = img.pixel_box(buf.width, buf.height) else {
         return;
@@ -46,31 +61,50 @@ pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fi
     let (cx, cy, rp) = (img.center.x, img.center.y, 1.0 / img.l[0]);
     let depth = match fill {
         Fill::Constant => DiskDepth::Constant(img.depth(0.0, 0.0, true) as f32),
-        _ => DiskDepth::Surface { cz: img.c.z as f32, inv: (img.r * img.l[0]) as f32 },
+        _ => DiskDepth::Surface {
+            cz: img.c.z as f32,
+            inv: (img.r * img.l[0]) as f32,
+        },
     };
     let aa = fill == Fill::Antialiased;
     let mut zs = [[0.0f32; TILE]; TILE];
+    let (tx0, tx1) = (x0 / TILE, (x1 - 1) / TILE + 1);
     for ty in y0 / TILE..=(y1 - 1) / TILE {
-        for tx in x0 / TILE..=(x1 - 1) / TILE {
-            if !tile_reached(img, fill, tx, ty, buf.tile_max[ty * buf.tiles_x + tx]) {
-                continue;
+        let row = ty * buf.tiles_x;
+        // 64 tiles at a time (more only for a sphere over 512 pixels across).
+        let mut from = tx0;
+        while from < tx1 {
+            let mut reached =
+                tiles_reached(img, fill, from, ty, &buf.tile_max[row + from..row + tx1]);
+            while reached != 0 {
+                let tx = from + reached.trailing_zeros() as usize;
+                reached &= reached - 1;
+                let t0 = tx * TILE;
+                buf.touch_tile(ty * buf.tiles_x + tx);
+                let tile = DiskTile {
+                    u0: (t0 as f64 + 0.5 - cx) as f32,
+                    v0: ((ty * TILE) as f64 + 0.5 - cy) as f32,
+                    rp2: (rp * rp) as f32,
+                    depth,
+                    aa,
+                };
+                let first = buf.at(t0, ty * TILE) / TILE;
+                let chunks = (&mut buf.chunks[first..first + TILE])
+                    .try_into()
+                    .expect("a tile's rows");
+                let (bound, front) = disk_tile(simd, chunks, &tile, rank, &mut zs);
+                // The rows with edges in front (one loop turn each, not a branch per row).
+                let mut rows = front;
+                while rows != 0 {
+                    let r = rows.trailing_zeros() as usize / 8;
+                    edges.push_row(simd, t0, ty * TILE + r, (front >> (8 * r)) as u8, &zs[r]);
+                    rows &= !(0xff << (8 * r));
+                }
+                if let Some(m) = bound {
+                    buf.set_tile_max(ty * buf.tiles_x + tx, m);
+                }
             }
-            let t0 = tx * TILE;
-            buf.touch_tile(ty * buf.tiles_x + tx);
-            let tile = DiskTile { u0: (t0 as f64 + 0.5 - cx) as f32, v0: ((ty * TILE) as f64 + 0.5 - cy) as f32, rp2: (rp * rp) as f32, depth, aa };
-            let first = buf.at(t0, ty * TILE) / TILE;
-            let chunks = (&mut buf.chunks[first..first + TILE]).try_into().expect("a tile's rows");
-            let (bound, front) = disk_tile(simd, chunks, &tile, rank, &mut zs);
-            // The rows with edges in front (one loop turn each, not a branch per row).
-            let mut rows = front;
-            while rows != 0 {
-                let r = rows.trailing_zeros() as usize / 8;
-                edges.push_row(simd, t0, ty * TILE + r, (front >> (8 * r)) as u8, &zs[r]);
-                rows &= !(0xff << (8 * r));
-            }
-            if let Some(m) = bound {
-                buf.set_tile_max(ty * buf.tiles_x + tx, m);
-            }
+            from += 64;
         }
     }
 }
