@@ -100,9 +100,7 @@ pub(crate) fn draw_covered(
                     edges.push_row(simd, t0, ty * TILE + r, (front >> (8 * r)) as u8, &zs[r]);
                     rows &= !(0xff << (8 * r));
                 }
-                if let Some(m) = bound {
-                    buf.set_tile_max(ty * buf.tiles_x + tx, m);
-                }
+                buf.set_tile_max(ty * buf.tiles_x + tx, bound);
             }
             from += 64;
         }

@@ -172,19 +172,20 @@ pub(crate) fn depth_test(simd: Simd, depth: &mut [f32; TILE], ranks: &mut [u32; 
 }
 
 /// The depth test of an orthographic sphere over one tile (`chunks`, one per row): covered
-/// pixels in front take the sphere. Returns the tile's largest opaque depth afterwards when
-/// one did (its new bound, found while the rows are in registers) and, with anti-aliasing,
+/// pixels in front take the sphere. Returns the tile's largest opaque depth afterwards (its
+/// new bound, found while the rows are in registers; returned whether or not a pixel was
+/// taken, so that the caller stores it without a branch) and, with anti-aliasing,
 /// per row the bits of the edge pixels (touched, not covered) in front, with the sphere's
 /// depth in `zs` for the rows that have some.
 #[inline(always)]
-pub(crate) fn disk_tile(simd: Simd, chunks: &mut [Chunk; TILE], t: &DiskTile, rank: u32, zs: &mut [[f32; TILE]; TILE]) -> (Option<f32>, u64) {
+pub(crate) fn disk_tile(simd: Simd, chunks: &mut [Chunk; TILE], t: &DiskTile, rank: u32, zs: &mut [[f32; TILE]; TILE]) -> (f32, u64) {
     #[cfg(target_arch = "x86_64")]
     if simd.avx2 {
         // SAFETY: the CPU has AVX2 (`Simd::detect`).
         return unsafe { avx2::disk_tile(chunks, t, rank, zs) };
     }
     let _ = simd;
-    let (mut took, mut front, mut bound) = (false, 0u64, f32::NEG_INFINITY);
+    let (mut front, mut bound) = (0u64, f32::NEG_INFINITY);
     for (r, chunk) in chunks.iter_mut().enumerate() {
         for l in 0..TILE {
             let (covered, touched, z) = t.lane(r, l);
@@ -192,7 +193,6 @@ pub(crate) fn disk_tile(simd: Simd, chunks: &mut [Chunk; TILE], t: &DiskTile, ra
             if nearer && covered {
                 chunk.depth[l] = z;
                 chunk.rank[l] = rank;
-                took = true;
             } else if nearer && touched && t.aa {
                 front |= 1 << (8 * r + l);
             }
@@ -200,7 +200,7 @@ pub(crate) fn disk_tile(simd: Simd, chunks: &mut [Chunk; TILE], t: &DiskTile, ra
             bound = if chunk.depth[l] > bound { chunk.depth[l] } else { bound };
         }
     }
-    (took.then_some(bound), front)
+    (bound, front)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -252,7 +252,7 @@ mod avx2 {
 
     #[inline]
     #[target_feature(enable = "avx2")]
-    pub(super) unsafe fn disk_tile(chunks: &mut [Chunk; 8], t: &DiskTile, rank: u32, zs: &mut [[f32; 8]; 8]) -> (Option<f32>, u64) {
+    pub(super) unsafe fn disk_tile(chunks: &mut [Chunk; 8], t: &DiskTile, rank: u32, zs: &mut [[f32; 8]; 8]) -> (f32, u64) {
         let flip = _mm256_set1_epi32(i32::MIN);
         let rank_flipped = _mm256_set1_epi32((rank ^ 0x8000_0000) as i32);
         let ranks = _mm256_set1_epi32(rank as i32);
@@ -274,7 +274,7 @@ mod avx2 {
         _mm256_storeu_ps(rows[1].as_mut_ptr(), _mm256_sub_ps(rp2, _mm256_mul_ps(dv, dv)));
         _mm256_storeu_ps(rows[2].as_mut_ptr(), _mm256_mul_ps(far, far));
         _mm256_storeu_ps(rows[3].as_mut_ptr(), _mm256_mul_ps(near, near));
-        let (mut took, mut front, mut bound) = (_mm256_setzero_si256(), 0u64, _mm256_set1_ps(f32::NEG_INFINITY));
+        let (mut front, mut bound) = (0u64, _mm256_set1_ps(f32::NEG_INFINITY));
         // One row; written out eight times (fixed rows: no loop counter, no bounds checks,
         // and the edge bits gathered in a register).
         let mut row = |r: usize, chunk: &mut Chunk, zr: &mut [f32; 8]| {
@@ -311,7 +311,6 @@ mod avx2 {
             _mm256_storeu_ps(chunk.depth.as_mut_ptr(), d);
             bound = _mm256_max_ps(bound, d);
             _mm256_maskstore_epi32(chunk.rank.as_mut_ptr() as *mut i32, take, ranks);
-            took = _mm256_or_si256(took, take);
             if t.aa {
                 let edge = _mm256_andnot_si256(_mm256_castps_si256(covered), _mm256_castps_si256(touched));
                 front |= (_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_and_si256(nearer, edge))) as u64) << (8 * r);
@@ -328,11 +327,8 @@ mod avx2 {
         row(5, c5, z5);
         row(6, c6, z6);
         row(7, c7, z7);
-        if _mm256_testz_si256(took, took) != 0 {
-            return (None, front);
-        }
         let m = _mm_max_ps(_mm256_castps256_ps128(bound), _mm256_extractf128_ps::<1>(bound));
         let m = _mm_max_ps(m, _mm_movehl_ps(m, m));
-        (Some(_mm_cvtss_f32(_mm_max_ss(m, _mm_movehdup_ps(m)))), front)
+        (_mm_cvtss_f32(_mm_max_ss(m, _mm_movehdup_ps(m))), front)
     }
 }
