@@ -2,6 +2,7 @@
 //! portable ones, and the tiles' depth bounds (which skip hidden work) change no byte.
 
 use super::camera::Camera;
+use super::ellipse::SphereImage;
 use super::{Mode, Renderer, Scene, Style};
 use crate::anthro::{default_body, BodyOptions};
 use crate::collide::stops::sample_pose;
@@ -117,6 +118,48 @@ fn depth_ties_go_the_same_way_in_any_order() {
             assert_eq!(differing(&draw(&mut Renderer::portable(), &cam, &b, mode), &want), 0, "{mode:?} {}x{} portable", cam.width, cam.height);
             let (red, blue) = want.chunks(4).fold((0, 0), |(r, b), p| (r + (p[0] as u16 > 2 * p[2] as u16) as usize, b + (p[2] as u16 > 2 * p[0] as u16) as usize));
             assert!(red > 100 && blue > 100, "{mode:?}: both copies win some pixels ({red} red, {blue} blue)");
+        }
+    }
+}
+
+#[test]
+fn a_sphere_wider_than_64_tiles_is_drawn_whole() {
+    // One sphere about 960 pixels across seen close: every pixel whose centre is inside its
+    // image is drawn, in both projections and both forms of the loops, so no group of 64 tiles
+    // of a row is skipped.
+    let (eye, centre, r) = (DVec3::new(5.0, 0.0, 0.0), DVec3::new(0.0, 0.0, 0.1), 0.8);
+    let scene = Scene { spheres: &[[centre.x, centre.y, centre.z, r]], ..Scene::default() };
+    for (fov, ortho) in [(None, Some(0.5)), (Some(5.8f64.to_radians()), None)] {
+        let cam = Camera::look_at(eye, DVec3::ZERO, DVec3::Z, 1100, 300, fov, ortho).expect("camera");
+        let img = SphereImage::new(&cam, cam.camera_from_world.transform_point3(centre), r).expect("in view");
+        assert!(2.0 * img.half.x > 64.0 * 8.0 + 100.0 && 2.0 * img.half.x < cam.width as f64, "{} pixels across", 2.0 * img.half.x);
+        let want = (0..cam.width * cam.height).filter(|&i| img.form((i % cam.width) as f64 + 0.5, (i / cam.width) as f64 + 0.5) <= 1.0).count();
+        for mut renderer in [Renderer::new(), Renderer::portable()] {
+            let got = draw(&mut renderer, &cam, &scene, Mode::ExactDisks).chunks(4).filter(|p| p[0] > 0).count();
+            assert!(got.abs_diff(want) <= 8, "{fov:?}: {got} pixels drawn, {want} inside");
+        }
+    }
+}
+
+#[test]
+fn spheres_wider_than_64_tiles_draw_the_same_bytes() {
+    // A close view of the trunk: its spheres span more than 64 tiles (512 pixels), so a row of
+    // a sphere's tiles is decided in more than one group of 64.
+    let spheres = two_bodies();
+    let scene = Scene { spheres: &spheres, ..Scene::default() };
+    let widest_px = 2.0 * spheres.iter().map(|s| s[3]).fold(0.0, f64::max) * 300.0 / 0.12;
+    assert!(widest_px > 64.0 * 8.0, "the widest sphere is {widest_px} pixels across");
+    let (eye, target) = (DVec3::new(3.5, -1.2, 1.2), DVec3::new(0.0, 0.1, 1.2));
+    let cams = [
+        Camera::look_at(eye, target, DVec3::Z, 1100, 300, None, Some(0.12)).expect("ortho"),
+        Camera::look_at(eye, target, DVec3::Z, 1100, 300, Some(2f64.to_radians()), None).expect("perspective"),
+    ];
+    for cam in cams {
+        for mode in [Mode::ExactDisks, Mode::Antialiased] {
+            let fast = draw(&mut Renderer::new(), &cam, &scene, mode);
+            assert!(fast.chunks(4).filter(|p| p[0] > 0).count() > cam.width * cam.height / 2, "{mode:?}: the trunk fills the picture");
+            assert_eq!(differing(&fast, &draw(&mut Renderer::without_culling(), &cam, &scene, mode)), 0, "{mode:?} without culling");
+            assert_eq!(differing(&fast, &draw(&mut Renderer::portable(), &cam, &scene, mode)), 0, "{mode:?} portable");
         }
     }
 }
