@@ -151,6 +151,25 @@ impl Fragments {
         }
     }
 
+    /// Visits, in order, the tiles of tile row `ty` among columns [tx0, tx1) that `reached`
+    /// selects: given a first column and the depth bounds of up to 64 tiles from it, it says
+    /// which as bits. Deciding a row's tiles without branches costs a loop over the bits
+    /// rather than a guess per tile (most tiles of a sphere's box are skipped, unpredictably).
+    #[inline(always)]
+    pub fn each_reached_tile(&mut self, ty: usize, (tx0, tx1): (usize, usize), reached: impl Fn(usize, &[f32]) -> u64, mut visit: impl FnMut(&mut Fragments, usize)) {
+        let row = ty * self.tiles_x;
+        let mut from = tx0;
+        while from < tx1 {
+            let mut bits = reached(from, &self.tile_max[row + from..row + tx1.min(from + 64)]);
+            while bits != 0 {
+                let tx = from + bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                visit(self, tx);
+            }
+            from += 64;
+        }
+    }
+
     /// Marks the tiles of tile row `ty` that hold columns [x0, x1).
     #[inline]
     pub fn touch(&mut self, ty: usize, x0: usize, x1: usize) {

@@ -12,13 +12,13 @@ use super::ellipse::SphereImage;
 use super::lanes::{disk_tile, DiskDepth, DiskTile, Simd};
 use super::spheres::{depth_margin, Fill};
 
-/// Which tiles of tile row `ty`, from column `tx0` (up to 64), an orthographic sphere can be
-/// in front somewhere over, as bits: it reaches the tile's pixel squares, and its nearest
-/// depth there, c_z − √h² · inv less a margin for the rounding of the per-pixel f32 depths, is
-/// not beyond the tile's bound (its largest opaque depth). Compared without the square root
-/// (a ≤ √h² · inv with a = c_z − margin − bound: always when a ≤ 0, the bound +∞ included;
-/// else a² ≤ h² inv²) and without branches, so that a row of tiles costs the loop over its
-/// bits rather than a guess per tile.
+/// Which tiles of tile row `ty`, from column `tx0` (one per bound, up to 64), an orthographic
+/// sphere can be in front somewhere over, as bits (`Fragments::each_reached_tile`): it
+/// reaches the tile's pixel squares, and its nearest depth there, c_z − √h² · inv less a
+/// margin for the rounding of the per-pixel f32 depths, is not beyond the tile's bound (its
+/// largest opaque depth). Compared without the square root (a ≤ √h² · inv with a = c_z −
+/// margin − bound: always when a ≤ 0, the bound +∞ included; else a² ≤ h² inv²) and without
+/// branches.
 #[inline(always)]
 fn tiles_reached(img: &SphereImage, fill: Fill, tx0: usize, ty: usize, bounds: &[f32]) -> u64 {
     let rp = 1.0 / img.l[0];
@@ -28,7 +28,7 @@ fn tiles_reached(img: &SphereImage, fill: Fill, tx0: usize, ty: usize, bounds: &
     let (near, inv) = (img.c.z - depth_margin(img), img.r * img.l[0]);
     let constant = (img.c.z - img.r) as f32;
     let mut bits = 0u64;
-    for (k, &bound) in bounds.iter().enumerate().take(64) {
+    for (k, &bound) in bounds.iter().enumerate() {
         let x0 = ((tx0 + k) * TILE) as f64;
         let qx = img.center.x.clamp(x0, x0 + TILE as f64) - img.center.x;
         let h2 = row - qx * qx;
@@ -66,25 +66,24 @@ pub(crate) fn draw_covered(
             inv: (img.r * img.l[0]) as f32,
         },
     };
-    let aa = fill == Fill::Antialiased;
+    let (aa, rp2) = (fill == Fill::Antialiased, (rp * rp) as f32);
     let mut zs = [[0.0f32; TILE]; TILE];
-    let (tx0, tx1) = (x0 / TILE, (x1 - 1) / TILE + 1);
+    let columns = (x0 / TILE, (x1 - 1) / TILE + 1);
     for ty in y0 / TILE..=(y1 - 1) / TILE {
-        let row = ty * buf.tiles_x;
-        // 64 tiles at a time (more only for a sphere over 512 pixels across).
-        let mut from = tx0;
-        while from < tx1 {
-            let mut reached =
-                tiles_reached(img, fill, from, ty, &buf.tile_max[row + from..row + tx1]);
-            while reached != 0 {
-                let tx = from + reached.trailing_zeros() as usize;
-                reached &= reached - 1;
-                let t0 = tx * TILE;
-                buf.touch_tile(ty * buf.tiles_x + tx);
+        buf.each_reached_tile(
+            ty,
+            columns,
+            #[inline(always)]
+            |from, bounds| tiles_reached(img, fill, from, ty, bounds),
+            #[inline(always)]
+            |buf, tx| {
+                let (t, t0) = (ty * buf.tiles_x + tx, tx * TILE);
+                buf.touch_tile(t);
+                let v0 = ((ty * TILE) as f64 + 0.5 - cy) as f32;
                 let tile = DiskTile {
                     u0: (t0 as f64 + 0.5 - cx) as f32,
-                    v0: ((ty * TILE) as f64 + 0.5 - cy) as f32,
-                    rp2: (rp * rp) as f32,
+                    v0,
+                    rp2,
                     depth,
                     aa,
                 };
@@ -100,9 +99,8 @@ pub(crate) fn draw_covered(
                     edges.push_row(simd, t0, ty * TILE + r, (front >> (8 * r)) as u8, &zs[r]);
                     rows &= !(0xff << (8 * r));
                 }
-                buf.set_tile_max(ty * buf.tiles_x + tx, bound);
-            }
-            from += 64;
-        }
+                buf.set_tile_max(t, bound);
+            },
+        );
     }
 }

@@ -186,23 +186,26 @@ fn walk(buf: &mut Fragments, img: &SphereImage, fill: Fill, rows: &[RowSpan], y0
             continue;
         }
         buf.touch(ty, lo, hi);
-        // The tiles it may be in front in, as bits (decided without branches, 64 at a time).
-        let (row, tx1) = (ty * buf.tiles_x, (hi - 1) / TILE + 1);
-        let mut from = lo / TILE;
-        while from < tx1 {
-            let mut reached = 0u64;
-            for (k, &bound) in buf.tile_max[row + from..row + tx1].iter().enumerate().take(64) {
-                reached |= ((near <= bound as f64) as u64) << k;
-            }
-            while reached != 0 {
-                let tx = from + reached.trailing_zeros() as usize;
-                reached &= reached - 1;
+        // The tiles it may be in front in: those whose bound is not nearer than its front.
+        let columns = (lo / TILE, (hi - 1) / TILE + 1);
+        buf.each_reached_tile(
+            ty,
+            columns,
+            #[inline(always)]
+            |_, bounds| {
+                let mut bits = 0u64;
+                for (k, &bound) in bounds.iter().enumerate() {
+                    bits |= ((near <= bound as f64) as u64) << k;
+                }
+                bits
+            },
+            #[inline(always)]
+            |buf, tx| {
                 if tile(buf, tx, ty) {
                     buf.update_tile(tx, ty);
                 }
-            }
-            from += 64;
-        }
+            },
+        );
     }
 }
 
