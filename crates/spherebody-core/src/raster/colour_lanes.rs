@@ -390,10 +390,7 @@ mod avx2 {
     #[inline]
     #[target_feature(enable = "avx2")]
     pub(super) unsafe fn plain_pixels(p: &Palette, depth: &[f32; 8], ranks: &[u32; 8], out: &mut [u8]) {
-        let z = _mm256_loadu_ps(depth.as_ptr());
-        let t = _mm256_div_ps(_mm256_sub_ps(z, _mm256_set1_ps(p.z_near)), _mm256_set1_ps(p.span));
-        let t = _mm256_min_ps(_mm256_max_ps(t, _mm256_setzero_ps()), _mm256_set1_ps(1.0));
-        let g = _mm256_add_ps(_mm256_set1_ps(p.near), _mm256_mul_ps(_mm256_set1_ps(p.far - p.near), t));
+        let g = cue(p, _mm256_loadu_ps(depth.as_ptr()));
         // Ranks in the palette (they all are; the clamp keeps the gathers in bounds whatever).
         let k = _mm256_min_epu32(_mm256_loadu_si256(ranks.as_ptr() as *const __m256i), _mm256_set1_epi32(p.red.len() as i32 - 1));
         store_rgba(out, k, p, g);
