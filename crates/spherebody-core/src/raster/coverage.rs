@@ -16,13 +16,15 @@ pub fn asin(t: f64) -> f64 {
         let y = x * x;
         let (y2, y4) = (y * y, y * y * y * y);
         let c = &ASIN_POLY;
-        let mut acc = [0.0f64; 4];
-        for k in (0..ASIN_POLY.len() / 4).rev() {
+        // The chains start at their last coefficients (as 0 · x⁸ + c would, exactly).
+        let top = ASIN_POLY.len() - 4;
+        let mut acc = [c[top], c[top + 1], c[top + 2], c[top + 3]];
+        for k in (0..top / 4).rev() {
             for (j, v) in acc.iter_mut().enumerate() {
-                *v = *v * y4 + c[4 * k + j];
+                *v = v.mul_add(y4, c[4 * k + j]);
             }
         }
-        x * ((acc[0] + y * acc[1]) + y2 * (acc[2] + y * acc[3]))
+        x * y2.mul_add(y.mul_add(acc[3], acc[2]), y.mul_add(acc[1], acc[0]))
     };
     let high = a > 0.5;
     let p = small(select(high, ((1.0 - a) * 0.5).sqrt(), a));
