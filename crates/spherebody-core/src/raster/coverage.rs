@@ -14,7 +14,8 @@ pub fn asin(t: f64) -> f64 {
     // Four interleaved Horner chains in x⁸ (Estrin's split) keep the latency short.
     let small = |x: f64| {
         let y = x * x;
-        let (y2, y4) = (y * y, y * y * y * y);
+        let y2 = y * y;
+        let y4 = y2 * y2;
         let c = &ASIN_POLY;
         // The chains start at their last coefficients (as 0 · x⁸ + c would, exactly).
         let top = ASIN_POLY.len() - 4;
@@ -28,7 +29,7 @@ pub fn asin(t: f64) -> f64 {
     };
     let high = a > 0.5;
     let p = small(select(high, ((1.0 - a) * 0.5).sqrt(), a));
-    select(high, std::f64::consts::FRAC_PI_2 - 2.0 * p, p).copysign(t)
+    select(high, (-2.0f64).mul_add(p, std::f64::consts::FRAC_PI_2), p).copysign(t)
 }
 
 /// asin x / x as a polynomial in y = x² on x ≤ ½, 1 + y · g(y): g of degree 10 is the
@@ -64,8 +65,8 @@ pub fn half_disk(a: f64, r: f64) -> f64 {
 #[inline(always)]
 fn primitive(x: f64, r: f64, ir: f64) -> f64 {
     let t = (x * ir).max(-1.0).min(1.0);
-    let s = r * (1.0 - t * t).max(0.0).sqrt();
-    0.5 * (x.max(-r).min(r) * s + r * r * asin(t)) + 0.25 * std::f64::consts::PI * r * r
+    let s = r * (-t).mul_add(t, 1.0).max(0.0).sqrt();
+    0.5f64.mul_add(x.max(-r).min(r).mul_add(s, r * r * asin(t)), 0.25 * std::f64::consts::PI * r * r)
 }
 
 /// ∫ √(R² − u²) du over [a, b] ∩ [−R, R].
@@ -158,9 +159,9 @@ impl CircleCoverage {
             *g = primitive(x, r, ir);
         }
         for ((g, w), &y) in g_rows.iter_mut().zip(rows.iter_mut()).zip(&self.row_y) {
-            *w = (rr - y * y).max(0.0).sqrt();
+            *w = (-y).mul_add(y, rr).max(0.0).sqrt();
             let ay = y.abs().min(r);
-            *g = 0.5 * (*w * ay + rr * (std::f64::consts::FRAC_PI_2 - asin(ay * ir))) + quarter;
+            *g = 0.5f64.mul_add(w.mul_add(ay, rr * (std::f64::consts::FRAC_PI_2 - asin(ay * ir))), quarter);
         }
     }
 
