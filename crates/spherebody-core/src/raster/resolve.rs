@@ -95,6 +95,7 @@ pub(super) fn resolve(r: &Renderer, cam: &Camera, mode: Mode, style: &Style, out
     // go eight pixels at a time where the tile is whole (the lanes' forms), pixel by pixel in
     // the picture's last, partial column of tiles.
     let (th, tw) = (f.height.div_ceil(TILE), f.tiles_x);
+    let string_store = out.len() > STRING_STORE_ABOVE;
     for ty in 0..th {
         let rows = ty * TILE..(ty * TILE + TILE).min(f.height);
         let mut tx = 0;
@@ -104,7 +105,7 @@ pub(super) fn resolve(r: &Renderer, cam: &Camera, mode: Mode, style: &Style, out
                 let run = f.used[t..ty * tw + tw].iter().position(|&u| u).unwrap_or(tw - tx);
                 let (a, b) = (tx * TILE, ((tx + run) * TILE).min(w));
                 for py in rows.clone() {
-                    fill(&mut out[(py * w + a) * 4..(py * w + b) * 4], bg_px);
+                    fill_run(&mut out[(py * w + a) * 4..(py * w + b) * 4], bg_px, string_store);
                 }
                 tx += run;
                 continue;
@@ -153,21 +154,32 @@ fn quantize(c: [f32; 3]) -> [u8; 4] {
 /// Fills RGBA8 pixels with one colour.
 #[inline(always)]
 pub(super) fn fill(out: &mut [u8], px: [u8; 4]) {
+    fill_run(out, px, true)
+}
+
+/// Pictures larger than this (bytes) fill long runs with the string store: it writes whole
+/// cache lines without reading them first, which pays where the picture does not stay in
+/// the cache between frames (1920 × 1080: 8 MB, 10 % faster than plain stores), and costs
+/// where it does (640 × 480: plain stores 20 % faster).
+const STRING_STORE_ABOVE: usize = 4 << 20;
+
+/// `fill`, with the string store for long runs or not.
+#[inline(always)]
+fn fill_run(out: &mut [u8], px: [u8; 4], string_store: bool) {
     // SAFETY: any bytes are a valid u32; the unaligned ends are written bytewise.
     let (head, words, tail) = unsafe { out.align_to_mut::<u32>() };
     let k = head.len() % 4;
     head.iter_mut().zip(px.iter().cycle()).for_each(|(b, &p)| *b = p);
-    fill_words(words, u32::from_ne_bytes([px[k], px[(k + 1) % 4], px[(k + 2) % 4], px[(k + 3) % 4]]));
+    fill_words(words, u32::from_ne_bytes([px[k], px[(k + 1) % 4], px[(k + 2) % 4], px[(k + 3) % 4]]), string_store);
     tail.iter_mut().zip(px.iter().cycle().skip(k)).for_each(|(b, &p)| *b = p);
 }
 
-/// Fills words with one value; long runs (the background of large pictures) with the string
-/// store, which writes whole cache lines without reading them first (about 15 % faster than a
-/// store loop there).
+/// Fills words with one value; long runs with the string store where `string_store` says so
+/// (see `STRING_STORE_ABOVE`).
 #[inline(always)]
-fn fill_words(words: &mut [u32], word: u32) {
+fn fill_words(words: &mut [u32], word: u32, string_store: bool) {
     #[cfg(target_arch = "x86_64")]
-    if words.len() >= 256 {
+    if string_store && words.len() >= 256 {
         // SAFETY: writes exactly `words.len()` u32s from the start of `words`; the direction
         // flag is clear (the ABI's default), and rcx, rdi are declared clobbered.
         unsafe {
