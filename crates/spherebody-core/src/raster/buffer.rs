@@ -247,9 +247,16 @@ impl Fragments {
     /// pixel with overflow entries.
     #[inline(always)]
     pub fn partial(&mut self, i: usize, key: u64, coverage: f32) {
-        if key >= self.opaque_key(i) {
-            return;
+        if key < self.opaque_key(i) {
+            self.partial_in_front(i, key, coverage);
         }
+    }
+
+    /// `partial` for a fragment that has just won the depth test (`wins`) at pixel `i`.
+    /// (The two tests differ only between depths −0 and +0, and the resolve drops a partial
+    /// fragment behind the opaque one whatever.)
+    #[inline(always)]
+    pub fn partial_in_front(&mut self, i: usize, key: u64, coverage: f32) {
         if self.slot[i] == 0 {
             // The pixel's first (most edge pixels have one): inline, the rest out of line.
             let mut p = Partials { count: 1, keys: [EMPTY; PARTIALS], cover: [0.0; PARTIALS] };

@@ -141,7 +141,8 @@ pub(crate) fn draw(buf: &mut Fragments, img: &SphereImage, rank: u32, simd: Simd
         if area >= 1.0 {
             buf.opaque(i, z, rank);
         } else if area > 0.0 {
-            buf.partial(i, key(z, rank), area as f32);
+            // In front (just tested; nothing else has been drawn there since).
+            buf.partial_in_front(i, key(z, rank), area as f32);
         }
     }
 }
