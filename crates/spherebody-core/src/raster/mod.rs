@@ -133,6 +133,8 @@ pub struct Renderer {
     /// Scratch for that ordering: (front depth as ordered bits, geometry hash, sphere), and
     /// per input sphere its colour and camera-frame centre.
     by_depth: Vec<(u64, u64, u32)>,
+    /// The input spheres in the last frame's drawing order (then those not drawn).
+    last_order: Vec<u32>,
     colors_in: Vec<[f64; 3]>,
     centres: Vec<DVec3>,
     projected: Vec<ProjectedPolygon>,
@@ -213,18 +215,32 @@ impl Renderer {
         }
         // The drawing order, which is also each sphere's rank: the nearest front point first,
         // ties by geometry and colour (so that it does not depend on the input order).
+        // The keys are unique, so the order is the same whatever order they are gathered in:
+        // they are gathered in the last frame's order, which the sort finds already sorted
+        // when the depth order has not changed (consecutive frames of one scene).
+        let valid = |s: &[f64; 4]| s.iter().all(|v| v.is_finite()) && s[3] > 0.0;
+        if self.last_order.len() != n {
+            self.last_order.clear();
+            self.last_order.extend(0..n as u32);
+        }
         self.centres.resize(n, DVec3::ZERO);
         self.by_depth.clear();
-        for (k, s) in scene.spheres.iter().enumerate() {
-            if s.iter().all(|v| v.is_finite()) && s[3] > 0.0 {
+        for &k in &self.last_order {
+            let s = &scene.spheres[k as usize];
+            if valid(s) {
                 let c = cam.camera_from_world.transform_point3(DVec3::new(s[0], s[1], s[2]));
                 let front = (c.z - s[3]).to_bits();
                 let ordered = if front >> 63 == 1 { !front } else { front | 1 << 63 };
-                self.centres[k] = c;
-                self.by_depth.push((ordered, geometry_hash(s, self.colors_in[k]), k as u32));
+                self.centres[k as usize] = c;
+                self.by_depth.push((ordered, geometry_hash(s, self.colors_in[k as usize]), k));
             }
         }
         self.by_depth.sort_unstable();
+        self.last_order.clear();
+        self.last_order.extend(self.by_depth.iter().map(|e| e.2));
+        if self.last_order.len() < n {
+            self.last_order.extend((0..n as u32).filter(|&k| !valid(&scene.spheres[k as usize])));
+        }
         self.images.clear();
         self.sphere_of.clear();
         self.items.clear();

@@ -123,6 +123,29 @@ fn depth_ties_go_the_same_way_in_any_order() {
 }
 
 #[test]
+fn a_renderer_reused_on_other_orders_draws_the_same_bytes() {
+    // One renderer gathers each frame's spheres in the last frame's drawing order: frames of
+    // the same spheres in other input orders, and with some not drawn, come out as from a
+    // new renderer.
+    let spheres = two_bodies();
+    let reversed: Vec<[f64; 4]> = spheres.iter().rev().copied().collect();
+    let mut holes = spheres.clone();
+    for k in (0..holes.len()).step_by(7) {
+        holes[k][3] = f64::NAN;
+    }
+    let mut rotated = holes.clone();
+    rotated.rotate_left(100);
+    let cam = &cameras()[0];
+    for mode in [Mode::ExactDisks, Mode::Antialiased] {
+        let mut reused = Renderer::new();
+        for frame in [&spheres, &reversed, &holes, &rotated, &spheres] {
+            let scene = Scene { spheres: frame, ..Scene::default() };
+            assert_eq!(differing(&draw(&mut reused, cam, &scene, mode), &draw(&mut Renderer::new(), cam, &scene, mode)), 0, "{mode:?}");
+        }
+    }
+}
+
+#[test]
 fn a_sphere_wider_than_64_tiles_is_drawn_whole() {
     // One sphere about 960 pixels across seen close: every pixel whose centre is inside its
     // image is drawn, in both projections and both forms of the loops, so no group of 64 tiles
