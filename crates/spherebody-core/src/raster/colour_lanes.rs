@@ -8,7 +8,8 @@ use super::buffer::{Partials, NO_RANK, TILE};
 use super::lanes::Simd;
 
 /// What colours pixels: per rank the colour's channels and the part (segment) of its item,
-/// and the depth cue g(z) = near + (far − near) · clamp((z − z_near) / span, 0, 1).
+/// and the depth cue g(z) = near + (far − near) · clamp((z − z_near) / span, 0, 1), the
+/// division a product by 1 / span (one per frame, not one per pixel).
 pub(crate) struct Palette<'a> {
     pub red: Vec<f32>,
     pub green: Vec<f32>,
@@ -18,7 +19,7 @@ pub(crate) struct Palette<'a> {
     /// it instead of gathering it.
     pub one_colour: bool,
     pub z_near: f32,
-    pub span: f32,
+    pub inv_span: f32,
     pub near: f32,
     pub far: f32,
 }
@@ -26,7 +27,7 @@ pub(crate) struct Palette<'a> {
 impl Palette<'_> {
     #[inline(always)]
     pub fn cue(&self, z: f32) -> f32 {
-        self.near + (self.far - self.near) * ((z - self.z_near) / self.span).clamp(0.0, 1.0)
+        self.near + (self.far - self.near) * ((z - self.z_near) * self.inv_span).clamp(0.0, 1.0)
     }
 }
 
@@ -277,7 +278,7 @@ mod avx2 {
     #[inline]
     #[target_feature(enable = "avx2")]
     unsafe fn cue(p: &Palette, z: __m256) -> __m256 {
-        let t = _mm256_div_ps(_mm256_sub_ps(z, _mm256_set1_ps(p.z_near)), _mm256_set1_ps(p.span));
+        let t = _mm256_mul_ps(_mm256_sub_ps(z, _mm256_set1_ps(p.z_near)), _mm256_set1_ps(p.inv_span));
         let t = _mm256_min_ps(_mm256_max_ps(t, _mm256_setzero_ps()), _mm256_set1_ps(1.0));
         _mm256_add_ps(_mm256_set1_ps(p.near), _mm256_mul_ps(_mm256_set1_ps(p.far - p.near), t))
     }
