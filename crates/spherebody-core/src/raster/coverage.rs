@@ -7,7 +7,9 @@ use super::lanes::Simd;
 /// arcsin on [−1, 1], correct to about 1.2e-15: a polynomial on |t| ≤ ½ and the half-angle
 /// identity asin t = π/2 − 2 asin √((1 − t)/2) above. Written out (not libm) so that every
 /// machine draws the same bytes, and without a branch (both arguments are formed and one
-/// polynomial evaluated), so that loops over many values vectorise.
+/// polynomial evaluated), so that loops over many values vectorise. Its products and sums
+/// are fused (`mul_add`, correctly rounded on every machine, so the AVX2 + FMA build and the
+/// portable one agree bit for bit).
 #[inline(always)]
 pub fn asin(t: f64) -> f64 {
     let a = t.abs().min(1.0);
