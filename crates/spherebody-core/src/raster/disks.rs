@@ -70,6 +70,7 @@ pub(crate) fn draw_covered(
     let mut zs = [[0.0f32; TILE]; TILE];
     let columns = (x0 / TILE, (x1 - 1) / TILE + 1);
     for ty in y0 / TILE..=(y1 - 1) / TILE {
+        let v0 = ((ty * TILE) as f64 + 0.5 - cy) as f32;
         buf.each_reached_tile(
             ty,
             columns,
@@ -79,7 +80,6 @@ pub(crate) fn draw_covered(
             |buf, tx| {
                 let (t, t0) = (ty * buf.tiles_x + tx, tx * TILE);
                 buf.touch_tile(t);
-                let v0 = ((ty * TILE) as f64 + 0.5 - cy) as f32;
                 let tile = DiskTile {
                     u0: (t0 as f64 + 0.5 - cx) as f32,
                     v0,

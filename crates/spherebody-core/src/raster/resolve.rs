@@ -151,10 +151,11 @@ fn quantize(c: [f32; 3]) -> [u8; 4] {
     [(c[0] * 255.0 + 0.5) as u8, (c[1] * 255.0 + 0.5) as u8, (c[2] * 255.0 + 0.5) as u8, 255]
 }
 
-/// Fills RGBA8 pixels with one colour.
+/// Fills RGBA8 pixels with one colour (a whole picture, or a run too short for the string
+/// store).
 #[inline(always)]
 pub(super) fn fill(out: &mut [u8], px: [u8; 4]) {
-    fill_run(out, px, true)
+    fill_run(out, px, out.len() > STRING_STORE_ABOVE)
 }
 
 /// Pictures larger than this (bytes) fill long runs with the string store: it writes whole
