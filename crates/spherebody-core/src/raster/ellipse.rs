@@ -36,10 +36,7 @@ impl SphereImage {
     /// None when the sphere reaches behind a perspective camera (its image is not bounded).
     pub fn new(cam: &Camera, c: DVec3, r: f64) -> Option<SphereImage> {
         let (center, e, proj) = match cam.projection {
-            Projection::Orthographic { scale } => {
-                let rp = r * scale;
-                (DVec2::new(c.x * scale + cam.cx, c.y * scale + cam.cy), [1.0 / (rp * rp), 0.0, 1.0 / (rp * rp)], Proj::Ortho { inv_scale: 1.0 / scale })
-            }
+            Projection::Orthographic { scale } => return Self::circle(cam, c, r, scale),
             Projection::Perspective { fx, fy } => {
                 if c.z - r <= 1e-9 * c.length().max(1.0) {
                     return None;
@@ -66,6 +63,25 @@ impl SphereImage {
         let l21 = e[1] / l11;
         let l22 = (e[2] - l21 * l21).max(0.0).sqrt();
         Some(SphereImage { c, r, center, e, inv_e0: 1.0 / e[0], half: DVec2::new(ixx.sqrt(), iyy.sqrt()), l: [l11, l21, l22], extreme_dv: ixy / ixx.sqrt(), proj })
+    }
+
+    /// The orthographic image, a circle: the general form's values for E = diag(e, e) (the
+    /// same operations where they are not trivial, so the same bits), with three divisions
+    /// and two square roots instead of seven and five (which bound the preparation of many
+    /// spheres, as they share one unit).
+    fn circle(cam: &Camera, c: DVec3, r: f64, scale: f64) -> Option<SphereImage> {
+        let rp = r * scale;
+        let e0 = 1.0 / (rp * rp);
+        let center = DVec2::new(c.x * scale + cam.cx, c.y * scale + cam.cy);
+        let det = e0 * e0 - 0.0 * 0.0;
+        if !(det > 0.0) || !center.is_finite() {
+            return None;
+        }
+        let (l11, ixx) = (e0.sqrt(), e0 / det);
+        let half = ixx.sqrt();
+        // ixy = −0 / det, l21 = 0 / l11, l22 = √(e − l21²) = l11, extreme Δv = ixy / √ixx.
+        let proj = Proj::Ortho { inv_scale: 1.0 / scale };
+        Some(SphereImage { c, r, center, e: [e0, 0.0, e0], inv_e0: 1.0 / e0, half: DVec2::new(half, half), l: [l11, 0.0, l11], extreme_dv: -0.0, proj })
     }
 
     /// Pixel squares `[x0, x1) × [y0, y1)` the image can touch, clipped to the picture.

@@ -214,8 +214,9 @@ impl Renderer {
             self.colors_in[k] = c;
         }
         // The drawing order, which is also each sphere's rank: the nearest front point first,
-        // ties by geometry and colour (so that it does not depend on the input order).
-        // The keys are unique, so the order is the same whatever order they are gathered in:
+        // ties by geometry and colour (so that it does not depend on the input order; hashed
+        // only where there are ties). The keys are unique, so the order is the same whatever
+        // order they are gathered in:
         // they are gathered in the last frame's order, which the sort finds already sorted
         // when the depth order has not changed (consecutive frames of one scene).
         let valid = |s: &[f64; 4]| s.iter().all(|v| v.is_finite()) && s[3] > 0.0;
@@ -232,10 +233,19 @@ impl Renderer {
                 let front = (c.z - s[3]).to_bits();
                 let ordered = if front >> 63 == 1 { !front } else { front | 1 << 63 };
                 self.centres[k as usize] = c;
-                self.by_depth.push((ordered, geometry_hash(s, self.colors_in[k as usize]), k));
+                // Second, the place in the gathering order: so sorted already when the order
+                // has not changed (ties then take their geometric order below).
+                self.by_depth.push((ordered, self.by_depth.len() as u64, k));
             }
         }
         self.by_depth.sort_unstable();
+        // Spheres as near (rare) are ordered by their geometry and colour, not their index.
+        for tied in self.by_depth.chunk_by_mut(|a, b| a.0 == b.0).filter(|t| t.len() > 1) {
+            for e in tied.iter_mut() {
+                e.1 = geometry_hash(&scene.spheres[e.2 as usize], self.colors_in[e.2 as usize]);
+            }
+            tied.sort_unstable();
+        }
         self.last_order.clear();
         self.last_order.extend(self.by_depth.iter().map(|e| e.2));
         if self.last_order.len() < n {
