@@ -303,13 +303,14 @@ impl Fragments {
 }
 
 /// The nearest partial fragments of one pixel, by key (laid out in C order: the eight-lane
-/// resolve gathers its fields by offset).
+/// resolve gathers its fields by offset; the count last, so that an entry is 40 bytes, not
+/// 48 with padding after a leading count).
 #[derive(Clone, Copy)]
 #[repr(C)]
 pub(crate) struct Partials {
-    pub count: u32,
     pub keys: [u64; PARTIALS],
     pub cover: [f32; PARTIALS],
+    pub count: u32,
 }
 
 #[cfg(test)]

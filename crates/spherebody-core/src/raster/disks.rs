@@ -92,12 +92,8 @@ pub(crate) fn draw_covered(
                     .try_into()
                     .expect("a tile's rows");
                 let (bound, front) = disk_tile(simd, chunks, &tile, rank, &mut zs);
-                // The rows with edges in front (one loop turn each, not a branch per row).
-                let mut rows = front;
-                while rows != 0 {
-                    let r = rows.trailing_zeros() as usize / 8;
-                    edges.push_row(simd, t0, ty * TILE + r, (front >> (8 * r)) as u8, &zs[r]);
-                    rows &= !(0xff << (8 * r));
+                if front != 0 {
+                    edges.push_tile(simd, t0, ty * TILE, front, &zs);
                 }
                 buf.set_tile_max(t, bound);
             },

@@ -46,8 +46,7 @@ impl Candidates {
     }
 
     /// The candidates of one tile row of the sphere begun last: the lanes of `bits` from
-    /// column `x0` in row `y`, at depths `zs`; in the AVX2 form packed with one permutation
-    /// (no loop over the lanes, whose count the branch predictor cannot know).
+    /// column `x0` in row `y`, at depths `zs` (packed as `push_tile` packs a row).
     #[inline(always)]
     pub fn push_row(&mut self, simd: Simd, x0: usize, y: usize, bits: u8, zs: &[f32; 8]) {
         #[cfg(target_arch = "x86_64")]
@@ -66,6 +65,38 @@ impl Candidates {
             let l = bits.trailing_zeros() as usize;
             bits &= bits - 1;
             self.push(x0 + l, y, zs[l]);
+        }
+    }
+
+    /// The candidates of one tile of the sphere begun last: in row r (from row `y0`) the
+    /// lanes of byte r of `bits` from column `x0`, at depths `zs[r]`. Room for the whole
+    /// tile is made once; a row's lanes are then packed, in the AVX2 form, with one
+    /// permutation (no loop over the lanes, whose count the branch predictor cannot know),
+    /// and only the rows with candidates are visited (one loop turn each, not a branch per row).
+    #[inline(always)]
+    pub fn push_tile(&mut self, simd: Simd, x0: usize, y0: usize, bits: u64, zs: &[[f32; 8]; 8]) {
+        #[cfg(target_arch = "x86_64")]
+        if simd.avx2() {
+            self.xs.reserve(64);
+            self.ys.reserve(64);
+            self.zs.reserve(64);
+            let mut rows = bits;
+            while rows != 0 {
+                let r = rows.trailing_zeros() as usize / 8;
+                // SAFETY: AVX2 is present (`Simd::detect`); each vector has room for eight
+                // more (reserved above for the tile's 64 lanes), of which the first
+                // `count_ones` of the row's byte are written.
+                unsafe { avx2::push_row(&mut self.xs, &mut self.ys, &mut self.zs, x0 as u32, (y0 + r) as u32, (bits >> (8 * r)) as u8, &zs[r]) };
+                rows &= !(0xff << (8 * r));
+            }
+            return;
+        }
+        let _ = simd;
+        let mut bits = bits;
+        while bits != 0 {
+            let b = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            self.push(x0 + b % 8, y0 + b / 8, zs[b / 8][b % 8]);
         }
     }
 
@@ -100,7 +131,7 @@ mod avx2 {
     use std::arch::x86_64::*;
 
     /// The lanes of `bits` (column x0 + lane, row y, depth zs[lane]) appended in lane order.
-    /// The caller has reserved room for eight more in each vector.
+    /// The caller has made room for eight more in each vector.
     #[inline]
     #[target_feature(enable = "avx2")]
     pub(super) unsafe fn push_row(xs: &mut Vec<u32>, ys: &mut Vec<u32>, zs: &mut Vec<f32>, x0: u32, y: u32, bits: u8, z: &[f32; 8]) {

@@ -96,6 +96,8 @@ pub(super) fn resolve(r: &Renderer, cam: &Camera, mode: Mode, style: &Style, out
     // the picture's last, partial column of tiles.
     let (th, tw) = (f.height.div_ceil(TILE), f.tiles_x);
     let string_store = out.len() > STRING_STORE_ABOVE;
+    // A tile row of background (one copy of 32 bytes, not a call to the fill).
+    let bg_row: [u8; 4 * TILE] = std::array::from_fn(|b| bg_px[b % 4]);
     for ty in 0..th {
         let rows = ty * TILE..(ty * TILE + TILE).min(f.height);
         let mut tx = 0;
@@ -124,7 +126,7 @@ pub(super) fn resolve(r: &Renderer, cam: &Camera, mode: Mode, style: &Style, out
                 let slots: &[u32; TILE] = f.slot[i..i + TILE].try_into().expect("tile row");
                 let (plain_lanes, busy) = row_lanes(simd, ranks, slots);
                 if busy == 0 {
-                    fill(row, bg_px);
+                    row.copy_from_slice(&bg_row);
                     continue;
                 }
                 let depth = &f.chunks[i / TILE].depth;
