@@ -218,9 +218,10 @@ mod avx2 {
         let left = _mm256_mul_pd(two, select(_mm256_cmp_pd::<_CMP_LT_OQ>(x, minus_w), gx, gmw));
         let right = select(_mm256_cmp_pd::<_CMP_GT_OQ>(x, w), _mm256_mul_pd(two, _mm256_sub_pd(gx, gw)), zero);
         let c = select(_mm256_cmp_pd::<_CMP_GE_OQ>(y, zero), _mm256_add_pd(_mm256_add_pd(left, inner), right), inner);
-        let mut t = [0.0f64; 4];
-        _mm256_storeu_pd(t.as_mut_ptr(), c);
-        (t[0] - t[1] - t[2] + t[3]).clamp(0.0, 1.0)
+        // ((c₀ − c₁) − c₂) + c₃ in registers, in the portable form's order.
+        let (lo, hi) = (_mm256_castpd256_pd128(c), _mm256_extractf128_pd::<1>(c));
+        let d = _mm_sub_sd(_mm_sub_sd(lo, _mm_unpackhi_pd(lo, lo)), hi);
+        _mm_cvtsd_f64(_mm_add_sd(d, _mm_unpackhi_pd(hi, hi))).clamp(0.0, 1.0)
     }
 }
 
