@@ -18,6 +18,9 @@ pub(crate) struct Palette<'a> {
     /// Every rank has one colour (a body without colours or highlights): the lanes broadcast
     /// it instead of gathering it.
     pub one_colour: bool,
+    /// Every rank's colour is a grey (red, green and blue the same bits): the lanes compute
+    /// one channel and copy it to the others (the same bytes as computing each).
+    pub grey: bool,
     pub z_near: f32,
     pub inv_span: f32,
     pub near: f32,
@@ -269,9 +272,20 @@ mod avx2 {
             let v = _mm256_add_ps(_mm256_mul_ps(_mm256_mul_ps(c, factor), _mm256_set1_ps(255.0)), _mm256_set1_ps(0.5));
             _mm256_cvttps_epi32(_mm256_min_ps(_mm256_max_ps(v, _mm256_setzero_ps()), _mm256_set1_ps(255.0)))
         };
-        let (r, g, b) = (channel(&p.red), channel(&p.green), channel(&p.blue));
-        let px = _mm256_or_si256(_mm256_or_si256(r, _mm256_slli_epi32::<8>(g)), _mm256_or_si256(_mm256_slli_epi32::<16>(b), _mm256_set1_epi32(0xff00_0000u32 as i32)));
-        _mm256_storeu_si256(out.as_mut_ptr() as *mut __m256i, px);
+        let (r, g, b) = if p.grey {
+            let v = channel(&p.red);
+            (v, v, v)
+        } else {
+            (channel(&p.red), channel(&p.green), channel(&p.blue))
+        };
+        _mm256_storeu_si256(out.as_mut_ptr() as *mut __m256i, rgba(r, g, b));
+    }
+
+    /// Eight RGBA8 pixels from their channels (each 0..255 in a lane), alpha 255.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    unsafe fn rgba(r: __m256i, g: __m256i, b: __m256i) -> __m256i {
+        _mm256_or_si256(_mm256_or_si256(r, _mm256_slli_epi32::<8>(g)), _mm256_or_si256(_mm256_slli_epi32::<16>(b), _mm256_set1_epi32(0xff00_0000u32 as i32)))
     }
 
     /// The depth cue of `Palette::cue`, eight lanes.
@@ -380,8 +394,14 @@ mod avx2 {
             }
             channel_u8(_mm256_blendv_ps(under, c, front_ps))
         };
-        let (r, g, b) = (channel(&p.red, bg[0]), channel(&p.green, bg[1]), channel(&p.blue, bg[2]));
-        let px = _mm256_or_si256(_mm256_or_si256(r, _mm256_slli_epi32::<8>(g)), _mm256_or_si256(_mm256_slli_epi32::<16>(b), _mm256_set1_epi32(0xff00_0000u32 as i32)));
+        let grey = p.grey && bg[0].to_bits() == bg[1].to_bits() && bg[1].to_bits() == bg[2].to_bits();
+        let (r, g, b) = if grey {
+            let v = channel(&p.red, bg[0]);
+            (v, v, v)
+        } else {
+            (channel(&p.red, bg[0]), channel(&p.green, bg[1]), channel(&p.blue, bg[2]))
+        };
+        let px = rgba(r, g, b);
         let empty = _mm256_andnot_si256(has, none);
         let px = _mm256_blendv_epi8(px, _mm256_set1_epi32(i32::from_ne_bytes(bg_px)), empty);
         _mm256_storeu_si256(out.as_mut_ptr() as *mut __m256i, px);

@@ -18,7 +18,8 @@ pub(super) fn resolve(r: &Renderer, cam: &Camera, mode: Mode, style: &Style, out
     let channel = |c: usize| r.items.iter().map(|i| i.1[c] as f32).collect::<Vec<f32>>();
     let (red, green, blue) = (channel(0), channel(1), channel(2));
     let one_colour = [&red, &green, &blue].iter().all(|t| t.iter().all(|&v| v.to_bits() == t[0].to_bits()));
-    let palette = Palette { red, green, blue, part: &r.part_of_rank, one_colour, z_near: zn as f32, inv_span, near, far };
+    let grey = red.iter().zip(&green).zip(&blue).all(|((r, g), b)| r.to_bits() == g.to_bits() && g.to_bits() == b.to_bits());
+    let palette = Palette { red, green, blue, part: &r.part_of_rank, one_colour, grey, z_near: zn as f32, inv_span, near, far };
     let light = DVec3::new(-0.4, -0.6, -1.0).normalize();
     let shading = (mode == Mode::Shaded).then(|| shading(r, cam, light));
     let shade = |k: u64, px: usize, py: usize| -> [f32; 3] {
