@@ -72,7 +72,8 @@ pub(crate) struct Fragments {
     /// Per tile, whether it was drawn into this frame, and those tiles in the order marked.
     pub used: Vec<bool>,
     pub used_list: Vec<u32>,
-    /// Per tile, an upper bound of its pixels' opaque depths (+∞ while one is uncovered).
+    /// Per tile, an upper bound of its pixels' opaque depths (+∞ while one is uncovered);
+    /// then three more (+∞), so that the bounds of a row's tiles can be read four at a time.
     pub tile_max: Vec<f32>,
     /// Keep every bound at +∞: nothing is skipped (the tests compare both).
     pub no_cull: bool,
@@ -95,7 +96,7 @@ impl Fragments {
                 overflow: Vec::new(),
                 used: vec![false; tiles_x * tiles_y],
                 used_list: Vec::new(),
-                tile_max: vec![f32::INFINITY; tiles_x * tiles_y],
+                tile_max: vec![f32::INFINITY; tiles_x * tiles_y + 3],
             };
         }
         self.overflow.clear();
@@ -152,15 +153,17 @@ impl Fragments {
     }
 
     /// Visits, in order, the tiles of tile row `ty` among columns [tx0, tx1) that `reached`
-    /// selects: given a first column and the depth bounds of up to 64 tiles from it, it says
-    /// which as bits. Deciding a row's tiles without branches costs a loop over the bits
+    /// selects: given a first column, the depth bounds of up to 64 tiles from it (the count,
+    /// and the bounds padded to a multiple of four with those that follow), it says which as
+    /// bits. Deciding a row's tiles without branches costs a loop over the bits
     /// rather than a guess per tile (most tiles of a sphere's box are skipped, unpredictably).
     #[inline(always)]
-    pub fn each_reached_tile(&mut self, ty: usize, (tx0, tx1): (usize, usize), reached: impl Fn(usize, &[f32]) -> u64, mut visit: impl FnMut(&mut Fragments, usize)) {
+    pub fn each_reached_tile(&mut self, ty: usize, (tx0, tx1): (usize, usize), reached: impl Fn(usize, &[f32], usize) -> u64, mut visit: impl FnMut(&mut Fragments, usize)) {
         let row = ty * self.tiles_x;
         let mut from = tx0;
         while from < tx1 {
-            let mut bits = reached(from, &self.tile_max[row + from..row + tx1.min(from + 64)]);
+            let n = tx1.min(from + 64) - from;
+            let mut bits = reached(from, &self.tile_max[row + from..row + from + n.next_multiple_of(4)], n);
             while bits != 0 {
                 let tx = from + bits.trailing_zeros() as usize;
                 bits &= bits - 1;

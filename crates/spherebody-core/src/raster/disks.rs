@@ -9,38 +9,33 @@
 use super::buffer::{Fragments, TILE};
 use super::edges::Candidates;
 use super::ellipse::SphereImage;
-use super::lanes::{disk_tile, DiskDepth, DiskTile, Simd};
+use super::lanes::{disk_tile, tiles_reached, DiskDepth, DiskTile, RowDepth, Simd, TileRow};
 use super::spheres::{depth_margin, Fill};
 
-/// Which tiles of tile row `ty`, from column `tx0` (one per bound, up to 64), an orthographic
-/// sphere can be in front somewhere over, as bits (`Fragments::each_reached_tile`): it
+/// Tile row `ty` from column `tx0` against an orthographic sphere, for `lanes::tiles_reached`
+/// (which tiles it can be in front somewhere over, `Fragments::each_reached_tile`): it
 /// reaches the tile's pixel squares, and its nearest depth there, c_z − √h² · inv less a
 /// margin for the rounding of the per-pixel f32 depths, is not beyond the tile's bound (its
-/// largest opaque depth). Compared without the square root (a ≤ √h² · inv with a = c_z −
-/// margin − bound: always when a ≤ 0, the bound +∞ included; else a² ≤ h² inv²) and without
-/// branches.
+/// largest opaque depth), compared without the square root and without branches.
 #[inline(always)]
-fn tiles_reached(img: &SphereImage, fill: Fill, tx0: usize, ty: usize, bounds: &[f32]) -> u64 {
+fn tile_row(img: &SphereImage, fill: Fill, tx0: usize, ty: usize) -> TileRow {
     let rp = 1.0 / img.l[0];
     let y0 = (ty * TILE) as f64;
     let qy = img.center.y.clamp(y0, y0 + TILE as f64) - img.center.y;
-    let row = rp * rp - qy * qy;
-    let (near, inv) = (img.c.z - depth_margin(img), img.r * img.l[0]);
-    let constant = (img.c.z - img.r) as f32;
-    let mut bits = 0u64;
-    for (k, &bound) in bounds.iter().enumerate() {
-        let x0 = ((tx0 + k) * TILE) as f64;
-        let qx = img.center.x.clamp(x0, x0 + TILE as f64) - img.center.x;
-        let h2 = row - qx * qx;
-        let in_front = if fill == Fill::Constant {
-            constant <= bound
-        } else {
-            let a = near - bound as f64;
-            (a <= 0.0) | (a * a <= h2 * (inv * inv))
-        };
-        bits |= (((h2 > 0.0) & in_front) as u64) << k;
+    let inv = img.r * img.l[0];
+    let depth = match fill {
+        Fill::Constant => RowDepth::Constant((img.c.z - img.r) as f32),
+        _ => RowDepth::Surface {
+            near: img.c.z - depth_margin(img),
+            inv2: inv * inv,
+        },
+    };
+    TileRow {
+        cx: img.center.x,
+        row: rp * rp - qy * qy,
+        x0: (tx0 * TILE) as f64,
+        depth,
     }
-    bits
 }
 
 /// Pass 1 of an orthographic sphere; `slot` is its place in the drawing order.
@@ -75,7 +70,7 @@ pub(crate) fn draw_covered(
             ty,
             columns,
             #[inline(always)]
-            |from, bounds| tiles_reached(img, fill, from, ty, bounds),
+            |from, bounds, n| tiles_reached(simd, &tile_row(img, fill, from, ty), bounds, n),
             #[inline(always)]
             |buf, tx| {
                 let (t, t0) = (ty * buf.tiles_x + tx, tx * TILE);

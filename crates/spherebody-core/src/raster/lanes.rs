@@ -88,6 +88,58 @@ impl DiskTile {
     }
 }
 
+/// A row of tiles against an orthographic sphere (`disks::tiles_reached`): the image's
+/// centre column c_x, R² − Δv² at the row's point nearest the centre, and x₀, the first
+/// tile's left edge (pixels, a whole number; the tiles follow TILE apart). Over tile k the
+/// sphere reaches its squares where h² = row − (clamp(c_x, x_k, x_k + TILE) − c_x)² > 0, and
+/// can be in front of the tile's bound b: the constant depth d ≤ b, or the surface's nearest
+/// (less a margin) near − √h² · inv ≤ b, compared as a = near − b ≤ 0 or a² ≤ h² inv².
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct TileRow {
+    pub cx: f64,
+    pub row: f64,
+    pub x0: f64,
+    pub depth: RowDepth,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum RowDepth {
+    Constant(f32),
+    Surface { near: f64, inv2: f64 },
+}
+
+impl TileRow {
+    /// Tile k (bound b) as a bit: reached and possibly in front.
+    #[inline(always)]
+    fn tile(&self, k: usize, b: f32) -> bool {
+        let x = self.x0 + (k * TILE) as f64;
+        let qx = self.cx.max(x).min(x + TILE as f64) - self.cx;
+        let h2 = self.row - qx * qx;
+        let in_front = match self.depth {
+            RowDepth::Constant(d) => d <= b,
+            RowDepth::Surface { near, inv2 } => {
+                let a = near - b as f64;
+                (a <= 0.0) | (a * a <= h2 * inv2)
+            }
+        };
+        (h2 > 0.0) & in_front
+    }
+}
+
+/// The first `n` tiles of a row (up to 64; `bounds` holds theirs, padded to a multiple of
+/// four) that an orthographic sphere reaches and can be in front over, as bits (`TileRow`);
+/// in the AVX2 form four tiles at a time.
+#[inline(always)]
+pub(crate) fn tiles_reached(simd: Simd, t: &TileRow, bounds: &[f32], n: usize) -> u64 {
+    #[cfg(target_arch = "x86_64")]
+    if simd.avx2 {
+        // SAFETY: the CPU has AVX2 (`Simd::detect`).
+        return unsafe { avx2::tiles_reached(t, bounds) } & (u64::MAX >> (64 - n));
+    }
+    let _ = simd;
+    bounds[..n].iter().enumerate().fold(0, |bits, (k, &b)| bits | (t.tile(k, b) as u64) << k)
+}
+
 /// A sphere in perspective for the ray–sphere depth (f32): the camera's 1/fx, 1/fy, cx, cy,
 /// the centre in the camera frame and r². Along the ray D = ((u − cx)/fx, (v − cy)/fy, 1),
 /// with b = D·c, the visible surface is at depth (b − √(|D|² r² − |D × c|²)) / |D|² (the
@@ -205,8 +257,34 @@ pub(crate) fn disk_tile(simd: Simd, chunks: &mut [Chunk; TILE], t: &DiskTile, ra
 
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{Chunk, DiskDepth, DiskTile, RaySphere};
+    use super::{Chunk, DiskDepth, DiskTile, RaySphere, RowDepth, TileRow, TILE};
     use std::arch::x86_64::*;
+
+    /// `TileRow::tile` for four tiles at a time, operation for operation (f32 bounds widened
+    /// to f64 exactly, which keeps their order), over whole groups of four bounds.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn tiles_reached(t: &TileRow, bounds: &[f32]) -> u64 {
+        let (cx, row, zero) = (_mm256_set1_pd(t.cx), _mm256_set1_pd(t.row), _mm256_setzero_pd());
+        let (step, width) = (_mm256_setr_pd(0.0, TILE as f64, 2.0 * TILE as f64, 3.0 * TILE as f64), _mm256_set1_pd(TILE as f64));
+        let mut bits = 0u64;
+        for (g, group) in bounds.chunks_exact(4).enumerate() {
+            let b = _mm256_cvtps_pd(_mm_loadu_ps(group.as_ptr()));
+            let x = _mm256_add_pd(_mm256_set1_pd(t.x0 + (4 * g * TILE) as f64), step);
+            let qx = _mm256_sub_pd(_mm256_min_pd(_mm256_max_pd(cx, x), _mm256_add_pd(x, width)), cx);
+            let h2 = _mm256_sub_pd(row, _mm256_mul_pd(qx, qx));
+            let in_front = match t.depth {
+                RowDepth::Constant(d) => _mm256_cmp_pd::<_CMP_LE_OQ>(_mm256_set1_pd(d as f64), b),
+                RowDepth::Surface { near, inv2 } => {
+                    let a = _mm256_sub_pd(_mm256_set1_pd(near), b);
+                    _mm256_or_pd(_mm256_cmp_pd::<_CMP_LE_OQ>(a, zero), _mm256_cmp_pd::<_CMP_LE_OQ>(_mm256_mul_pd(a, a), _mm256_mul_pd(h2, _mm256_set1_pd(inv2))))
+                }
+            };
+            let hit = _mm256_movemask_pd(_mm256_and_pd(_mm256_cmp_pd::<_CMP_GT_OQ>(h2, zero), in_front)) as u64;
+            bits |= hit << (4 * g);
+        }
+        bits
+    }
 
     #[inline]
     #[target_feature(enable = "avx2")]

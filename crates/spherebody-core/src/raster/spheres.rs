@@ -192,9 +192,9 @@ fn walk(buf: &mut Fragments, img: &SphereImage, fill: Fill, rows: &[RowSpan], y0
             ty,
             columns,
             #[inline(always)]
-            |_, bounds| {
+            |_, bounds, n| {
                 let mut bits = 0u64;
-                for (k, &bound) in bounds.iter().enumerate() {
+                for (k, &bound) in bounds[..n].iter().enumerate() {
                     bits |= ((near <= bound as f64) as u64) << k;
                 }
                 bits
