@@ -186,3 +186,36 @@ fn spheres_wider_than_64_tiles_draw_the_same_bytes() {
         }
     }
 }
+
+#[test]
+fn both_forms_find_the_same_reached_tiles() {
+    use super::lanes::{tiles_reached, RowDepth, Simd, TileRow};
+    // Rows of 1 to 64 tiles against spheres left of, over and right of them, with bounds
+    // near the sphere's depth (and ±∞, and exact ties with its depth), some reaching a tile
+    // edge exactly.
+    let mut seed = 0x2545_f491_4f6c_dd1du64;
+    let mut next = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for case in 0..2000usize {
+        let n = 1 + case % 64;
+        let x0 = 8.0 * (next() * 40.0).floor();
+        let cx = x0 + (next() - 0.2) * 8.0 * n as f64;
+        // Sometimes a whole square: h² = 0 exactly over some tiles (not reached).
+        let row = if case % 5 == 0 { ((cx - x0) % 8.0).powi(2) } else { (next() - 0.1) * 900.0 };
+        let depth = if case % 2 == 0 { RowDepth::Constant(2.0) } else { RowDepth::Surface { near: 2.0, inv2: next() * 1e-4 } };
+        let bounds: Vec<f32> = (0..n.next_multiple_of(4))
+            .map(|_| match (next() * 8.0) as u32 {
+                0 => f32::INFINITY,
+                1 => f32::NEG_INFINITY,
+                2 => 2.0,
+                _ => (1.9 + 0.2 * next()) as f32,
+            })
+            .collect();
+        let t = TileRow { cx, row, x0, depth };
+        assert_eq!(tiles_reached(Simd::detect(), &t, &bounds, n), tiles_reached(Simd::portable(), &t, &bounds, n), "{t:?} {bounds:?}");
+    }
+}
