@@ -16,6 +16,15 @@ pub(crate) const PARTIALS: usize = 3;
 pub(crate) const EMPTY: u64 = u64::MAX;
 /// Tile side (pixels) of the hierarchical z, and the lane count of the spans.
 pub(crate) const TILE: usize = 8;
+/// A pixel coordinate (or count) as f64: the value `as f64` gives from usize, converted from
+/// u32 in one signed conversion (from usize it takes several instructions, and loops over
+/// many do not vectorise it); pictures are at most 16384 pixels each way.
+#[inline(always)]
+pub(crate) fn coord(v: usize) -> f64 {
+    debug_assert!(v <= u32::MAX as usize);
+    v as u32 as f64
+}
+
 /// Rank of a pixel with no opaque fragment (its depth is +∞).
 pub(crate) const NO_RANK: u32 = u32::MAX;
 

@@ -2,6 +2,7 @@
 //! seed's Fig. 3: "the pixel area covered at each disk boundary"), in closed form from the
 //! primitive of √(R² − u²) — no supersampling, no `clamp(r − d + 0.5)` shortcut.
 
+use super::buffer::coord;
 use super::lanes::Simd;
 
 /// arcsin on [−1, 1], correct to about 1.2e-15: a polynomial on |t| ≤ ½ and the half-angle
@@ -150,12 +151,12 @@ impl CircleCoverage {
         self.arg.resize(nx + ny, 0.0);
         self.g.resize(nx + ny, 0.0);
         for (k, y) in self.row_y.iter_mut().enumerate() {
-            *y = (y0 + k) as f64 - cy;
+            *y = coord(y0 + k) - cy;
         }
         let (cols, rows) = self.arg.split_at_mut(nx);
         let (g_cols, g_rows) = self.g.split_at_mut(nx);
         for (k, x) in cols.iter_mut().enumerate() {
-            *x = (x0 + k) as f64 - cx;
+            *x = coord(x0 + k) - cx;
         }
         for (g, &x) in g_cols.iter_mut().zip(cols.iter()) {
             *g = primitive(x, r, ir);

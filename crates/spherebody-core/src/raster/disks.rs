@@ -6,7 +6,7 @@
 //! and the surface depth: covered pixels in front take the sphere, edge pixels in front
 //! become candidates for pass 2 (`edges`).
 
-use super::buffer::{Fragments, TILE};
+use super::buffer::{coord, Fragments, TILE};
 use super::edges::Candidates;
 use super::ellipse::SphereImage;
 use super::lanes::{disk_tile, tiles_reached, DiskDepth, DiskTile, RowDepth, Simd, TileRow};
@@ -20,7 +20,7 @@ use super::spheres::{depth_margin, Fill};
 #[inline(always)]
 fn tile_row(img: &SphereImage, fill: Fill, tx0: usize, ty: usize) -> TileRow {
     let rp = 1.0 / img.l[0];
-    let y0 = (ty * TILE) as f64;
+    let y0 = coord(ty * TILE);
     let qy = img.center.y.clamp(y0, y0 + TILE as f64) - img.center.y;
     let inv = img.r * img.l[0];
     let depth = match fill {
@@ -33,7 +33,7 @@ fn tile_row(img: &SphereImage, fill: Fill, tx0: usize, ty: usize) -> TileRow {
     TileRow {
         cx: img.center.x,
         row: rp * rp - qy * qy,
-        x0: (tx0 * TILE) as f64,
+        x0: coord(tx0 * TILE),
         depth,
     }
 }
@@ -65,7 +65,7 @@ pub(crate) fn draw_covered(
     let mut zs = [[0.0f32; TILE]; TILE];
     let columns = (x0 / TILE, (x1 - 1) / TILE + 1);
     for ty in y0 / TILE..=(y1 - 1) / TILE {
-        let v0 = ((ty * TILE) as f64 + 0.5 - cy) as f32;
+        let v0 = (coord(ty * TILE) + 0.5 - cy) as f32;
         buf.each_reached_tile(
             ty,
             columns,
@@ -76,7 +76,7 @@ pub(crate) fn draw_covered(
                 let (t, t0) = (ty * buf.tiles_x + tx, tx * TILE);
                 buf.touch_tile(t);
                 let tile = DiskTile {
-                    u0: (t0 as f64 + 0.5 - cx) as f32,
+                    u0: (coord(t0) + 0.5 - cx) as f32,
                     v0,
                     rp2,
                     depth,

@@ -4,6 +4,7 @@
 //! `{U : (U − U₀)ᵀ E (U − U₀) ≤ 1}`. Row chords, the exact bounding box, rim points and the
 //! affine map to the unit disk (for exact coverage) all come from it.
 
+use super::buffer::coord;
 use super::camera::{Camera, Projection};
 use glam::{DVec2, DVec3};
 
@@ -87,7 +88,9 @@ impl SphereImage {
     /// Pixel squares `[x0, x1) × [y0, y1)` the image can touch, clipped to the picture.
     #[inline]
     pub fn pixel_box(&self, width: usize, height: usize) -> Option<(usize, usize, usize, usize)> {
-        let clamp = |v: f64, n: usize| v.floor().clamp(0.0, n as f64) as usize;
+        // Through u32 (pictures are at most 16384 pixels each way): one conversion instruction
+        // each way, where usize takes several.
+        let clamp = |v: f64, n: usize| v.floor().clamp(0.0, coord(n)) as u32 as usize;
         let x0 = clamp(self.center.x - self.half.x, width);
         let x1 = (clamp(self.center.x + self.half.x, width) + 1).min(width);
         let y0 = clamp(self.center.y - self.half.y, height);

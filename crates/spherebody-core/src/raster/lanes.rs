@@ -6,7 +6,7 @@
 //! multiply–add), so both draw the same bytes; `Simd::detect` picks the AVX2 form where the
 //! CPU has it (the colour loops are in `colour_lanes`).
 
-use super::buffer::{Chunk, TILE};
+use super::buffer::{coord, Chunk, TILE};
 
 /// Which form of the loops runs.
 #[derive(Clone, Copy, Debug, Default)]
@@ -112,7 +112,7 @@ impl TileRow {
     /// Tile k (bound b) as a bit: reached and possibly in front.
     #[inline(always)]
     fn tile(&self, k: usize, b: f32) -> bool {
-        let x = self.x0 + (k * TILE) as f64;
+        let x = self.x0 + coord(k * TILE);
         let qx = self.cx.max(x).min(x + TILE as f64) - self.cx;
         let h2 = self.row - qx * qx;
         let in_front = match self.depth {
@@ -257,7 +257,7 @@ pub(crate) fn disk_tile(simd: Simd, chunks: &mut [Chunk; TILE], t: &DiskTile, ra
 
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{Chunk, DiskDepth, DiskTile, RaySphere, RowDepth, TileRow, TILE};
+    use super::{coord, Chunk, DiskDepth, DiskTile, RaySphere, RowDepth, TileRow, TILE};
     use std::arch::x86_64::*;
 
     /// `TileRow::tile` for four tiles at a time, operation for operation (f32 bounds widened
@@ -270,7 +270,7 @@ mod avx2 {
         let mut bits = 0u64;
         for (g, group) in bounds.chunks_exact(4).enumerate() {
             let b = _mm256_cvtps_pd(_mm_loadu_ps(group.as_ptr()));
-            let x = _mm256_add_pd(_mm256_set1_pd(t.x0 + (4 * g * TILE) as f64), step);
+            let x = _mm256_add_pd(_mm256_set1_pd(t.x0 + coord(4 * g * TILE)), step);
             let qx = _mm256_sub_pd(_mm256_min_pd(_mm256_max_pd(cx, x), _mm256_add_pd(x, width)), cx);
             let h2 = _mm256_sub_pd(row, _mm256_mul_pd(qx, qx));
             let in_front = match t.depth {
