@@ -25,6 +25,13 @@ pub(crate) fn coord(v: usize) -> f64 {
     v as u32 as f64
 }
 
+/// `coord` as f32 (exact below 2²⁴).
+#[inline(always)]
+pub(crate) fn coord_f32(v: usize) -> f32 {
+    debug_assert!(v <= u32::MAX as usize);
+    v as u32 as f32
+}
+
 /// Rank of a pixel with no opaque fragment (its depth is +∞).
 pub(crate) const NO_RANK: u32 = u32::MAX;
 

@@ -4,7 +4,7 @@
 //! one. Each has a portable form and an AVX2 form doing the same IEEE operations in the same
 //! order (no fused multiply–add), so both draw the same bytes (`lanes::Simd` picks the form).
 
-use super::buffer::{Partials, NO_RANK, TILE};
+use super::buffer::{coord_f32, Partials, NO_RANK, TILE};
 use super::lanes::Simd;
 
 /// What colours pixels: per rank the colour's channels and the part (segment) of its item,
@@ -97,10 +97,10 @@ pub(crate) fn shaded_pixels(simd: Simd, p: &Palette, shading: &Shading, depth: &
         return;
     }
     let _ = simd;
-    let v = py as f32 + 0.5;
+    let v = coord_f32(py) + 0.5;
     for l in 0..TILE {
         let k = ranks[l] as usize;
-        let lit = shading.lambert(k, px0 as f32 + (l as f32 + 0.5), v, depth[l]) * (0.6 + 0.4 * p.cue(depth[l]));
+        let lit = shading.lambert(k, coord_f32(px0) + (l as f32 + 0.5), v, depth[l]) * (0.6 + 0.4 * p.cue(depth[l]));
         let px = [(p.red[k] * lit * 255.0 + 0.5) as u8, (p.green[k] * lit * 255.0 + 0.5) as u8, (p.blue[k] * lit * 255.0 + 0.5) as u8, 255];
         out[4 * l..4 * l + 4].copy_from_slice(&px);
     }
@@ -194,7 +194,7 @@ pub(crate) fn edge_pixels(
 
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{Palette, Partials, Shading};
+    use super::{coord_f32, Palette, Partials, Shading};
     use std::arch::x86_64::*;
 
     #[inline]
@@ -225,8 +225,8 @@ mod avx2 {
             Some(r) => (sh.inv_r[r] > 0.0, sh.inv_r[r] <= 0.0 && sh.inv_radius[r] > 0.0),
             None => (true, true),
         };
-        let u = _mm256_add_ps(_mm256_set1_ps(px0 as f32), _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)), _mm256_set1_ps(0.5)));
-        let v = _mm256_set1_ps(py as f32 + 0.5);
+        let u = _mm256_add_ps(_mm256_set1_ps(coord_f32(px0)), _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)), _mm256_set1_ps(0.5)));
+        let v = _mm256_set1_ps(coord_f32(py) + 0.5);
         let inv_r = gather(&sh.inv_r);
         let ortho = if need_ortho {
             let nx = _mm256_mul_ps(_mm256_sub_ps(u, gather(&sh.cx)), inv_r);

@@ -6,7 +6,7 @@
 //! multiply–add), so both draw the same bytes; `Simd::detect` picks the AVX2 form where the
 //! CPU has it (the colour loops are in `colour_lanes`).
 
-use super::buffer::{coord, Chunk, TILE};
+use super::buffer::{coord, coord_f32, Chunk, TILE};
 
 /// Which form of the loops runs.
 #[derive(Clone, Copy, Debug, Default)]
@@ -184,8 +184,8 @@ pub(crate) fn ray_depths(simd: Simd, s: &RaySphere, px0: usize, py: usize) -> [f
         return unsafe { avx2::ray_depths(s, px0, py) };
     }
     let _ = simd;
-    let row = s.row(py as f32 + 0.5);
-    std::array::from_fn(|l| s.depth((px0 + l) as f32 + 0.5, row))
+    let row = s.row(coord_f32(py) + 0.5);
+    std::array::from_fn(|l| s.depth(coord_f32(px0 + l) + 0.5, row))
 }
 
 /// The lanes [a, b) as bits.
@@ -257,7 +257,7 @@ pub(crate) fn disk_tile(simd: Simd, chunks: &mut [Chunk; TILE], t: &DiskTile, ra
 
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{coord, Chunk, DiskDepth, DiskTile, RaySphere, RowDepth, TileRow, TILE};
+    use super::{coord, coord_f32, Chunk, DiskDepth, DiskTile, RaySphere, RowDepth, TileRow, TILE};
     use std::arch::x86_64::*;
 
     /// `TileRow::tile` for four tiles at a time, operation for operation (f32 bounds widened
@@ -290,7 +290,7 @@ mod avx2 {
     #[target_feature(enable = "avx2")]
     pub(super) unsafe fn ray_depths(s: &RaySphere, px0: usize, py: usize) -> [f32; 8] {
         // As `RaySphere::depth`, operation for operation.
-        let (b0, dd0, x2, dyc0) = s.row(py as f32 + 0.5);
+        let (b0, dd0, x2, dyc0) = s.row(coord_f32(py) + 0.5);
         let set = _mm256_set1_ps;
         let u = _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(px0 as i32), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7))), set(0.5));
         let dx = _mm256_mul_ps(_mm256_sub_ps(u, set(s.cx)), set(s.ifx));

@@ -10,7 +10,7 @@
 //! row is one eight-lane depth test: covered pixels in front take the sphere, edge pixels in
 //! front become candidates for pass 2 (`edges`).
 
-use super::buffer::{Fragments, TILE};
+use super::buffer::{coord, Fragments, TILE};
 use super::coverage::disk_quad_area;
 use super::edges::Candidates;
 use super::ellipse::SphereImage;
@@ -46,8 +46,8 @@ pub(crate) struct SphereScratch {
 /// Pixel index range [a, b) of centres px + ½ within [l, r], clipped to [x0, x1).
 #[inline]
 fn centre_span(l: f64, r: f64, x0: usize, x1: usize) -> (usize, usize) {
-    let a = (l - 0.5).ceil().max(x0 as f64);
-    let b = ((r - 0.5).floor() + 1.0).min(x1 as f64);
+    let a = (l - 0.5).ceil().max(coord(x0));
+    let b = ((r - 0.5).floor() + 1.0).min(coord(x1));
     if a < b {
         (a as usize, b as usize)
     } else {
@@ -61,26 +61,26 @@ fn centre_span(l: f64, r: f64, x0: usize, x1: usize) -> (usize, usize) {
 #[inline(always)]
 fn row_span(img: &SphereImage, py: usize, x0: usize, x1: usize, edges: Option<[Option<(f64, f64)>; 2]>) -> RowSpan {
     let Some([chord_top, chord_bottom]) = edges else {
-        let Some((l, r)) = img.chord(py as f64 + 0.5) else {
+        let Some((l, r)) = img.chord(coord(py) + 0.5) else {
             return RowSpan::default();
         };
         let (a, b) = centre_span(l, r, x0, x1);
         return RowSpan { ca: a, cb: b, fa: a, fb: b };
     };
-    let (top, bottom) = (py as f64, py as f64 + 1.0);
+    let (top, bottom) = (coord(py), coord(py) + 1.0);
     let Some((lo, hi)) = img.strip_extent(top, bottom, chord_top, chord_bottom) else {
         return RowSpan::default();
     };
-    let ca = (lo.floor().max(x0 as f64)) as usize;
-    let cb = ((hi.floor() + 1.0).min(x1 as f64)) as usize;
+    let ca = (lo.floor().max(coord(x0))) as usize;
+    let cb = ((hi.floor() + 1.0).min(coord(x1))) as usize;
     if ca >= cb {
         return RowSpan::default();
     }
     // Fully covered squares: inside both boundary chords.
     let (fa, fb) = match (chord_top, chord_bottom) {
         (Some((l0, r0)), Some((l1, r1))) => {
-            let a = l0.max(l1).ceil().max(ca as f64);
-            let b = (r0.min(r1).floor()).min(cb as f64);
+            let a = l0.max(l1).ceil().max(coord(ca));
+            let b = (r0.min(r1).floor()).min(coord(cb));
             if a < b {
                 (a as usize, b as usize)
             } else {
@@ -124,7 +124,7 @@ pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fi
         s.chords.clear();
         // Plain loops (not iterator adaptors, which are compiled apart from the AVX2 build).
         for y in y0..=y1 {
-            s.chords.push(img.chord(y as f64));
+            s.chords.push(img.chord(coord(y)));
         }
         for py in y0..y1 {
             let span = row_span(img, py, x0, x1, Some([s.chords[py - y0], s.chords[py - y0 + 1]]));
@@ -213,7 +213,7 @@ fn walk(buf: &mut Fragments, img: &SphereImage, fill: Fill, rows: &[RowSpan], y0
 /// where the ellipse is the unit disk (a parallelogram there), its disk area, scaled back.
 #[inline(always)]
 pub(crate) fn ellipse_pixel_area(img: &SphereImage, px: usize, py: usize) -> f64 {
-    let (x, y) = (px as f64, py as f64);
+    let (x, y) = (coord(px), coord(py));
     let corners: [DVec2; 4] = [img.to_unit(x, y), img.to_unit(x + 1.0, y), img.to_unit(x + 1.0, y + 1.0), img.to_unit(x, y + 1.0)];
     (disk_quad_area(&corners) / (img.l[0] * img.l[2])).clamp(0.0, 1.0)
 }
