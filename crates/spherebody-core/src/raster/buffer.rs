@@ -18,7 +18,8 @@ pub(crate) const EMPTY: u64 = u64::MAX;
 pub(crate) const TILE: usize = 8;
 /// A pixel coordinate (or count) as f64: the value `as f64` gives from usize, converted from
 /// u32 in one signed conversion (from usize it takes several instructions, and loops over
-/// many do not vectorise it); pictures are at most 16384 pixels each way.
+/// many do not vectorise it). Coordinates are below 2³²: a camera's picture is at most 16384
+/// pixels each way, and any picture that fits in memory far below 2³².
 #[inline(always)]
 pub(crate) fn coord(v: usize) -> f64 {
     debug_assert!(v <= u32::MAX as usize);

@@ -88,8 +88,8 @@ impl SphereImage {
     /// Pixel squares `[x0, x1) × [y0, y1)` the image can touch, clipped to the picture.
     #[inline]
     pub fn pixel_box(&self, width: usize, height: usize) -> Option<(usize, usize, usize, usize)> {
-        // Through u32 (pictures are at most 16384 pixels each way): one conversion instruction
-        // each way, where usize takes several.
+        // Through u32 (the bounds are at most the picture's side, below 2³²: `coord`): one
+        // conversion instruction each way, where usize takes several.
         let clamp = |v: f64, n: usize| v.floor().clamp(0.0, coord(n)) as u32 as usize;
         let x0 = clamp(self.center.x - self.half.x, width);
         let x1 = (clamp(self.center.x + self.half.x, width) + 1).min(width);
