@@ -88,7 +88,7 @@ impl DiskTile {
     }
 }
 
-/// A row of tiles against an orthographic sphere (`disks::tiles_reached`): the image's
+/// A row of tiles against an orthographic sphere (built by `disks::tile_row`): the image's
 /// centre column c_x, R² − Δv² at the row's point nearest the centre, and x₀, the first
 /// tile's left edge (pixels, a whole number; the tiles follow TILE apart). Over tile k the
 /// sphere reaches its squares where h² = row − (clamp(c_x, x_k, x_k + TILE) − c_x)² > 0, and

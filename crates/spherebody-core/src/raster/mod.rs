@@ -130,8 +130,9 @@ pub struct Renderer {
     images: Vec<SphereImage>,
     /// Input index of each image.
     sphere_of: Vec<usize>,
-    /// Scratch for that ordering: (front depth as ordered bits, geometry hash, sphere), and
-    /// per input sphere its colour and camera-frame centre.
+    /// Scratch for that ordering: (front depth as ordered bits, place in the gathering order
+    /// — or, among spheres tied in depth, their geometry hash — sphere), and per input sphere
+    /// its colour and camera-frame centre.
     by_depth: Vec<(u64, u64, u32)>,
     /// The input spheres in the last frame's drawing order (then those not drawn).
     last_order: Vec<u32>,
