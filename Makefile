@@ -9,14 +9,16 @@ RUST_SOURCES := $(shell find crates -name '*.rs' -o -name '*.json' -o -name Carg
 PY_SOURCES   := $(shell find python -name '*.py' -o -name '*.pyi') pyproject.toml
 PAGE_SOURCES := $(shell find viewer/src -name '*.ts') viewer/index.html viewer/vite.config.ts viewer/tsconfig.json
 SUDO         := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+# No wheel cache: a fresh machine would only hold every wheel twice (CI's disk has run out doing so).
+PIP          := $(BIN)/pip install -q --disable-pip-version-check --no-cache-dir -c constraints.txt
 
 .PHONY: demo test build rust-test py-test viewer-test bench golden model clean
 
 $(STAMPS)/venv: constraints.txt
 	@command -v cargo >/dev/null || { echo "cargo not found: install Rust (https://rustup.rs)"; exit 2; }
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/pip install -q --disable-pip-version-check -c constraints.txt maturin numpy pytest hypothesis mujoco python-fcl scipy coal pillow av rich ezc3d playwright
-	$(BIN)/pip install -q --disable-pip-version-check --no-deps -c constraints.txt pybvh
+	$(PIP) maturin numpy pytest hypothesis mujoco python-fcl pillow av rich ezc3d playwright
+	$(PIP) --no-deps pybvh
 	@mkdir -p $(STAMPS) && touch $@
 
 $(STAMPS)/build: $(STAMPS)/venv $(RUST_SOURCES) $(PY_SOURCES)
@@ -54,9 +56,9 @@ py-test: build $(STAMPS)/chromium
 
 test: build rust-test viewer-test py-test
 
-# Peers for the display benchmark (not needed by the tests).
+# The benchmarks' peers (not needed by the tests).
 $(STAMPS)/bench-deps: $(STAMPS)/venv
-	$(BIN)/pip install -q --disable-pip-version-check -c constraints.txt skia-python aggdraw moderngl bvhio morphit-rs
+	$(PIP) scipy coal skia-python aggdraw moderngl bvhio morphit-rs
 	@touch $@
 
 bench: build $(STAMPS)/bench-deps $(STAMPS)/chromium
