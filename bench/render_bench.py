@@ -25,6 +25,8 @@ import numpy as np
 import spherebody as sb
 
 SIZES = [(640, 480), (1920, 1080)]
+# The targets per frame (set on the GUIDE's machine, whose best peers took 1.5 and 6.5 ms).
+TARGET_MS = {(640, 480): 0.3, (1920, 1080): 1.5}
 
 
 def median_ms(fn, repeats: int) -> float:
@@ -171,6 +173,10 @@ def main() -> None:
             rows.append((f"moderngl: unavailable ({type(e).__name__})", float("nan")))
         for name, ms in rows:
             print(f"{w}x{h:<5} {name:<36} {ms:8.3f} {ms / ours:13.1f}x")
+        peers = [ms for _, ms in rows[1:] if ms == ms]
+        if peers:
+            target = TARGET_MS[(w, h)]
+            print(f"{w}x{h:<5} best peer / spherebody: {min(peers) / ours:.1f}x (target 5x); {ours:.3f} ms against the issue's {target} ms")
     states, spheres, cam, _ = scene(100, 1920, 1080)
     renderer, out = sb.Renderer(), np.zeros((1080, 1920, 4), np.uint8)
     ms = median_ms(lambda: renderer.render(states, cam, mode="antialiased", out=out), max(5, args.repeats // 5))
