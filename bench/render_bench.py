@@ -7,7 +7,7 @@ painter's algorithm) and a depth-cued grey per disk; moderngl draws instanced im
 with a depth test and the common `clamp(r − d + 0.5)` edge. spherebody draws exact-depth disks
 with exact coverage. Every method produces an RGBA array in memory; times are medians.
 
-    make bench        (or: .venv/bin/python bench/render_bench.py [--repeats N])
+    make bench        (or: .venv/bin/python bench/render_bench.py [--repeats N] [--seconds S])
 """
 
 from __future__ import annotations
@@ -29,10 +29,14 @@ SIZES = [(640, 480), (1920, 1080)]
 TARGET_MS = {(640, 480): 0.3, (1920, 1080): 1.5}
 
 
-def median_ms(fn, repeats: int) -> float:
+def median_ms(fn, repeats: int, seconds: float = 0.0) -> float:
+    """Median of at least `repeats` frames, and of as many as fill `seconds`: every method is
+    sampled over the same time, so a short stall of the machine weighs as little on a fast
+    method as on a slow one."""
     fn()
     times = []
-    for _ in range(repeats):
+    start = time.perf_counter()
+    while len(times) < repeats or time.perf_counter() - start < seconds:
         t0 = time.perf_counter()
         fn()
         times.append((time.perf_counter() - t0) * 1e3)
@@ -151,7 +155,8 @@ def bench_moderngl(uv, r, grey, depth, w, h):
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--repeats", type=int, default=50)
+    ap.add_argument("--repeats", type=int, default=50, help="at least this many frames per method")
+    ap.add_argument("--seconds", type=float, default=0.5, help="and at least this long per method")
     args = ap.parse_args()
     print("310 anti-aliased, depth-ordered spheres of the posed default body; median ms per frame (one core)")
     print(f"{'image':>10} {'method':<36} {'ms':>8} {'vs spherebody':>14}")
@@ -159,16 +164,16 @@ def main() -> None:
         states, spheres, cam, extent = scene(1, w, h)
         uv, r, grey, depth = projected(spheres, cam, extent)
         renderer, out = sb.Renderer(), np.zeros((h, w, 4), np.uint8)
-        ours = median_ms(lambda: renderer.render(states[0], cam, mode="antialiased", out=out), args.repeats)
+        ours = median_ms(lambda: renderer.render(states[0], cam, mode="antialiased", out=out), args.repeats, args.seconds)
         rows = [("spherebody (exact depth, exact coverage)", ours)]
         for name, make in (("skia-python (painter's order)", bench_skia), ("aggdraw (painter's order)", bench_aggdraw)):
             try:
-                rows.append((name, median_ms(make(uv, r, grey, w, h), args.repeats)))
+                rows.append((name, median_ms(make(uv, r, grey, w, h), args.repeats, args.seconds)))
             except ImportError as e:
                 rows.append((f"{name}: not installed ({e.name})", float("nan")))
         try:
             draw, gl = bench_moderngl(uv, r, grey, depth, w, h)
-            rows.append((f"moderngl on {gl.split(' (')[0]}", median_ms(draw, args.repeats)))
+            rows.append((f"moderngl on {gl.split(' (')[0]}", median_ms(draw, args.repeats, args.seconds)))
         except Exception as e:  # no GL on this machine: say so rather than fail
             rows.append((f"moderngl: unavailable ({type(e).__name__})", float("nan")))
         for name, ms in rows:
