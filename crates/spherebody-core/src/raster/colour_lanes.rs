@@ -28,6 +28,12 @@ pub(crate) struct Palette<'a> {
 }
 
 impl Palette<'_> {
+    /// Channel `c` of every rank's colour: 0 red, 1 green, 2 blue.
+    #[inline(always)]
+    pub fn channel(&self, c: usize) -> &[f32] {
+        [&self.red, &self.green, &self.blue][c]
+    }
+
     #[inline(always)]
     pub fn cue(&self, z: f32) -> f32 {
         self.near + (self.far - self.near) * ((z - self.z_near) * self.inv_span).clamp(0.0, 1.0)
@@ -272,13 +278,24 @@ mod avx2 {
             let v = _mm256_add_ps(_mm256_mul_ps(_mm256_mul_ps(c, factor), _mm256_set1_ps(255.0)), _mm256_set1_ps(0.5));
             _mm256_cvttps_epi32(_mm256_min_ps(_mm256_max_ps(v, _mm256_setzero_ps()), _mm256_set1_ps(255.0)))
         };
-        let (r, g, b) = if p.grey {
-            let v = channel(&p.red);
+        let (r, g, b) = channels(
+            p.grey,
+            #[inline(always)]
+            |c| channel(p.channel(c)),
+        );
+        _mm256_storeu_si256(out.as_mut_ptr() as *mut __m256i, rgba(r, g, b));
+    }
+
+    /// The red, green and blue lanes from `channel(0, 1, 2)`; where every colour is a grey
+    /// (`grey`), the first computed once and copied (the same bytes).
+    #[inline(always)]
+    fn channels(grey: bool, mut channel: impl FnMut(usize) -> __m256i) -> (__m256i, __m256i, __m256i) {
+        if grey {
+            let v = channel(0);
             (v, v, v)
         } else {
-            (channel(&p.red), channel(&p.green), channel(&p.blue))
-        };
-        _mm256_storeu_si256(out.as_mut_ptr() as *mut __m256i, rgba(r, g, b));
+            (channel(0), channel(1), channel(2))
+        }
     }
 
     /// Eight RGBA8 pixels from their channels (each 0..255 in a lane), alpha 255.
@@ -395,12 +412,11 @@ mod avx2 {
             channel_u8(_mm256_blendv_ps(under, c, front_ps))
         };
         let grey = p.grey && bg[0].to_bits() == bg[1].to_bits() && bg[1].to_bits() == bg[2].to_bits();
-        let (r, g, b) = if grey {
-            let v = channel(&p.red, bg[0]);
-            (v, v, v)
-        } else {
-            (channel(&p.red, bg[0]), channel(&p.green, bg[1]), channel(&p.blue, bg[2]))
-        };
+        let (r, g, b) = channels(
+            grey,
+            #[inline(always)]
+            |c| channel(p.channel(c), bg[c]),
+        );
         let px = rgba(r, g, b);
         let empty = _mm256_andnot_si256(has, none);
         let px = _mm256_blendv_epi8(px, _mm256_set1_epi32(i32::from_ne_bytes(bg_px)), empty);
