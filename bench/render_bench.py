@@ -13,6 +13,7 @@ with exact coverage. Every method produces an RGBA array in memory; times are me
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import statistics
 import time
@@ -178,7 +179,7 @@ def main() -> None:
             rows.append((f"moderngl: unavailable ({type(e).__name__})", float("nan")))
         for name, ms in rows:
             print(f"{w}x{h:<5} {name:<36} {ms:8.3f} {ms / ours:13.1f}x")
-        peers = [ms for _, ms in rows[1:] if ms == ms]
+        peers = [ms for _, ms in rows[1:] if not math.isnan(ms)]
         if peers:
             target = TARGET_MS[(w, h)]
             print(f"{w}x{h:<5} best peer / spherebody: {min(peers) / ours:.1f}x (target 5x); {ours:.3f} ms against the issue's {target} ms")
