@@ -280,6 +280,7 @@ def render(
     background: Sequence[float] = (0.0, 0.0, 0.0),
     near_far: Sequence[float] = (1.0, 0.35),
     out: npt.NDArray[np.uint8] | None = None,
+    threads: int = 0,
 ) -> npt.NDArray[np.uint8]: ...
 def render_svg(
     scene: _Scene,
@@ -370,7 +371,7 @@ class Animation:
     def world_rotations_wxyz(self) -> npt.NDArray[np.float64]: ...
 
 class Renderer:
-    def __init__(self) -> None: ...
+    def __init__(self, *, threads: int = 0) -> None: ...
     def render(
         self,
         scene: _Scene,

@@ -1,5 +1,5 @@
 //! Native timing of drawing the posed default body (no Python):
-//! `cargo run --release --example render_timing -- [mode] [repeats] [filter]`. Prints the median per
+//! `cargo run --release --example render_timing -- [mode] [repeats] [filter] [threads]`. Prints the median per
 //! frame (and the tenth percentile, steadier on a busy machine) for 640×480 and 1920×1080,
 //! orthographic (the scene and camera of `bench/render_bench.py`) and perspective.
 
@@ -15,6 +15,8 @@ fn main() {
     let mode = Mode::parse(&std::env::args().nth(1).unwrap_or_else(|| "antialiased".into())).expect("mode");
     let repeats: usize = std::env::args().nth(2).and_then(|a| a.parse().ok()).unwrap_or(200);
     let only = std::env::args().nth(3).unwrap_or_default();
+    // Threads a picture is drawn on (1 by default; 0: all of rayon's pool).
+    let threads: usize = std::env::args().nth(4).and_then(|a| a.parse().ok()).unwrap_or(1);
     let m = default_body(BodyOptions::default()).expect("default body");
     let mut p = Pose::rest(&m);
     p.rotation = sample_pose(&m, 7);
@@ -41,7 +43,7 @@ fn main() {
                 continue;
             }
             let cam = Camera::look_at(target + offset, target, DVec3::Z, w, h, fov, ortho).expect("camera");
-            let mut r = Renderer::new();
+            let mut r = Renderer::with_threads(threads);
             let mut out = vec![0u8; w * h * 4];
             let mut times: Vec<f64> = (0..repeats)
                 .map(|_| {

@@ -146,9 +146,10 @@ fn draw<'py>(py: Python<'py>, r: &mut Renderer, g: &Gathered, cam: &PyCamera, mo
 /// "exact" (per-pixel depth), "antialiased" (exact covered area), "shaded" or "outline".
 /// `environment` polygons share the depth buffer; `highlight` maps segment names (or sphere
 /// indices) to colours; `parts` (one integer per sphere) groups raw spheres for the outline.
-/// Returns (height, width, 4) uint8 RGBA, or fills `out`.
+/// Returns (height, width, 4) uint8 RGBA, or fills `out`. The solid modes draw larger
+/// pictures as bands of rows on up to `threads` threads (0: one per core), with the same bytes.
 #[pyfunction]
-#[pyo3(signature = (scene, camera, *, mode = "antialiased", colors = None, highlight = None, environment = None, parts = None, background = [0.0, 0.0, 0.0], near_far = [1.0, 0.35], out = None))]
+#[pyo3(signature = (scene, camera, *, mode = "antialiased", colors = None, highlight = None, environment = None, parts = None, background = [0.0, 0.0, 0.0], near_far = [1.0, 0.35], out = None, threads = 0))]
 #[allow(clippy::too_many_arguments)]
 pub fn render<'py>(
     py: Python<'py>,
@@ -162,9 +163,10 @@ pub fn render<'py>(
     background: [f64; 3],
     near_far: [f64; 2],
     out: Option<Bound<'py, PyArray3<u8>>>,
+    threads: usize,
 ) -> PyResult<Bound<'py, PyAny>> {
     let g = gather(scene, colors, parts, highlight, environment, background, near_far)?;
-    draw(py, &mut Renderer::new(), &g, &camera, mode, out)
+    draw(py, &mut Renderer::with_threads(threads), &g, &camera, mode, out)
 }
 
 /// The line drawings as SVG text: "circles" (ellipses in perspective) or "outline"
@@ -190,7 +192,8 @@ pub fn render_svg<'py>(
     py.detach(|| Renderer::new().svg(&cam, &g.scene(), mode, &g.style)).py_err()
 }
 
-/// `render` with its buffers kept between calls (for many frames of one size).
+/// `render` with its buffers kept between calls (for many frames of one size), drawing on up
+/// to `threads` threads (0: one per core; 1 draws on the calling thread only).
 #[pyclass(name = "Renderer", module = "spherebody._core")]
 pub struct PyRenderer {
     inner: Renderer,
@@ -199,8 +202,9 @@ pub struct PyRenderer {
 #[pymethods]
 impl PyRenderer {
     #[new]
-    fn new() -> Self {
-        PyRenderer { inner: Renderer::new() }
+    #[pyo3(signature = (*, threads = 0))]
+    fn new(threads: usize) -> Self {
+        PyRenderer { inner: Renderer::with_threads(threads) }
     }
 
     #[pyo3(signature = (scene, camera, *, mode = "antialiased", colors = None, highlight = None, environment = None, parts = None, background = [0.0, 0.0, 0.0], near_far = [1.0, 0.35], out = None))]

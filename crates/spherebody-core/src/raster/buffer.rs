@@ -69,14 +69,18 @@ pub(crate) struct Chunk {
     pub rank: [u32; TILE],
 }
 
-/// The buffer of one picture. Pixels are stored tile by tile (each 8 × 8 tile is one
-/// contiguous block of eight chunks), so that a sphere's pixels share few cache lines and
-/// pages; `at(x, y)` is a pixel's index.
+/// The buffer of one band of a picture: its pixel rows [y0, y1) (y0 a multiple of TILE; the
+/// whole picture, or one of the bands that threads draw side by side), in the picture's own
+/// coordinates. Pixels are stored tile by tile (each 8 × 8 tile is one contiguous block of
+/// eight chunks), so that a sphere's pixels share few cache lines and pages; `at(x, y)` is a
+/// pixel's index and `tile(tx, ty)` a tile's.
 #[derive(Default)]
 pub(crate) struct Fragments {
     pub width: usize,
     pub height: usize,
     pub tiles_x: usize,
+    pub y0: usize,
+    pub y1: usize,
     /// The opaque fragments, eight pixels a chunk: depth +∞ when none (−∞ in the padding
     /// past the picture's edges), rank NO_RANK.
     pub chunks: Vec<Chunk>,
@@ -97,43 +101,39 @@ pub(crate) struct Fragments {
 }
 
 impl Fragments {
-    /// Starts a picture: no tile is drawn into yet (each is cleared when first marked).
-    pub fn reset(&mut self, width: usize, height: usize) {
-        if self.width != width || self.height != height {
-            let (tiles_x, tiles_y) = (width.div_ceil(TILE), height.div_ceil(TILE));
-            let blank = Chunk { depth: [f32::NEG_INFINITY; TILE], rank: [NO_RANK; TILE] };
-            *self = Fragments {
-                no_cull: self.no_cull,
-                width,
-                height,
-                tiles_x,
-                chunks: vec![blank; tiles_x * tiles_y * TILE],
-                slot: vec![0; tiles_x * tiles_y * TILE * TILE],
-                partials: Vec::new(),
-                overflow: Vec::new(),
-                used: vec![false; tiles_x * tiles_y],
-                used_list: Vec::new(),
-                tile_max: vec![f32::INFINITY; tiles_x * tiles_y + 3],
-            };
-        }
-        self.overflow.clear();
-        self.partials.clear();
+    /// Starts a picture of `width × height`, or its pixel rows `rows` (from a multiple of
+    /// TILE): no tile is drawn into yet (each is cleared when first marked). The buffers grow
+    /// to the largest band drawn and are kept (a band that moves reallocates nothing).
+    pub fn reset(&mut self, width: usize, height: usize, (y0, y1): (usize, usize)) {
+        debug_assert!(y0 % TILE == 0 && y0 < y1 && y1 <= height);
         for &t in &self.used_list {
             self.tile_max[t as usize] = f32::INFINITY;
             self.used[t as usize] = false;
         }
         self.used_list.clear();
+        self.overflow.clear();
+        self.partials.clear();
+        let tiles_x = width.div_ceil(TILE);
+        let tiles = tiles_x * (y1 - y0).div_ceil(TILE);
+        if self.used.len() < tiles {
+            let blank = Chunk { depth: [f32::NEG_INFINITY; TILE], rank: [NO_RANK; TILE] };
+            self.chunks.resize(tiles * TILE, blank);
+            self.slot.resize(tiles * TILE * TILE, 0);
+            self.used.resize(tiles, false);
+            self.tile_max.resize(tiles + 3, f32::INFINITY);
+        }
+        (self.width, self.height, self.tiles_x, self.y0, self.y1) = (width, height, tiles_x, y0, y1);
     }
 
     /// Clears tile `t`'s fragments as it is first drawn into (just before its pixels are
     /// used, so that they are in cache then).
     #[inline(always)]
     fn clear_tile(&mut self, t: usize) {
-        let (x0, y0) = (t % self.tiles_x * TILE, t / self.tiles_x * TILE);
-        let width = self.width;
-        // Rows and columns past the picture's edges keep depth −∞ (nothing is drawn there).
-        for chunk in self.chunks[t * TILE..t * TILE + TILE].iter_mut().take(self.height - y0) {
-            chunk.depth = [f32::INFINITY; TILE];
+        let (x0, y0) = (t % self.tiles_x * TILE, self.y0 + t / self.tiles_x * TILE);
+        let (width, rows) = (self.width, self.y1 - y0);
+        // Rows and columns past the picture's edges get depth −∞ (nothing is drawn there).
+        for (r, chunk) in self.chunks[t * TILE..t * TILE + TILE].iter_mut().enumerate() {
+            chunk.depth = [if r < rows { f32::INFINITY } else { f32::NEG_INFINITY }; TILE];
             if x0 + TILE > width {
                 chunk.depth[width - x0..].fill(f32::NEG_INFINITY);
             }
@@ -142,10 +142,24 @@ impl Fragments {
         self.slot[t * TILE * TILE..(t + 1) * TILE * TILE].fill(0);
     }
 
-    /// Index of pixel (x, y): tile by tile, then row by row inside the tile.
+    /// Index of pixel (x, y) of the band: tile by tile, then row by row inside the tile.
     #[inline(always)]
     pub fn at(&self, x: usize, y: usize) -> usize {
-        (((y / TILE) * self.tiles_x + x / TILE) * TILE + y % TILE) * TILE + x % TILE
+        (self.tile(x / TILE, y / TILE) * TILE + y % TILE) * TILE + x % TILE
+    }
+
+    /// Index of the tile at column `tx`, tile row `ty` (of the picture) in the band.
+    #[inline(always)]
+    pub fn tile(&self, tx: usize, ty: usize) -> usize {
+        (ty - self.y0 / TILE) * self.tiles_x + tx
+    }
+
+    /// The pixel box of a sphere's image in the band (its rows clipped to the band's).
+    #[inline(always)]
+    pub fn pixel_box(&self, img: &super::ellipse::SphereImage) -> Option<(usize, usize, usize, usize)> {
+        let (x0, x1, y0, y1) = img.pixel_box(self.width, self.height)?;
+        let (y0, y1) = (y0.max(self.y0), y1.min(self.y1));
+        (y0 < y1).then_some((x0, x1, y0, y1))
     }
 
     #[inline(always)]
@@ -176,7 +190,7 @@ impl Fragments {
     /// rather than a guess per tile (most tiles of a sphere's box are skipped, unpredictably).
     #[inline(always)]
     pub fn each_reached_tile(&mut self, ty: usize, (tx0, tx1): (usize, usize), reached: impl Fn(usize, &[f32], usize) -> u64, mut visit: impl FnMut(&mut Fragments, usize)) {
-        let row = ty * self.tiles_x;
+        let row = self.tile(0, ty);
         let mut from = tx0;
         while from < tx1 {
             let n = tx1.min(from + 64) - from;
@@ -195,7 +209,7 @@ impl Fragments {
     pub fn touch(&mut self, ty: usize, x0: usize, x1: usize) {
         if x0 < x1 {
             for tx in x0 / TILE..=(x1 - 1) / TILE {
-                self.touch_tile(ty * self.tiles_x + tx);
+                self.touch_tile(self.tile(tx, ty));
             }
         }
     }
@@ -213,7 +227,7 @@ impl Fragments {
         }
         let (lo, hi) = ((x0 / TILE).min(marked.1), ((x1 - 1) / TILE + 1).max(marked.2));
         for tx in (lo..marked.1).chain(marked.2..hi) {
-            self.touch_tile(ty * self.tiles_x + tx);
+            self.touch_tile(self.tile(tx, ty));
         }
         (marked.1, marked.2) = (lo, hi);
     }
@@ -253,7 +267,7 @@ impl Fragments {
         if self.no_cull {
             return;
         }
-        let t = ty * self.tiles_x + tx;
+        let t = self.tile(tx, ty);
         let mut m = [f32::NEG_INFINITY; TILE];
         for c in &self.chunks[t * TILE..t * TILE + TILE] {
             for l in 0..TILE {
@@ -351,7 +365,7 @@ mod tests {
     #[test]
     fn partials_keep_the_nearest_in_order() {
         let mut f = Fragments::default();
-        f.reset(1, 1);
+        f.reset(1, 1, (0, 1));
         f.touch_tile(0);
         for (d, c) in [(5.0, 0.1), (1.0, 0.2), (3.0, 0.3), (0.5, 0.4), (9.0, 0.5)] {
             f.partial(0, key(d, 0), c);

@@ -50,7 +50,7 @@ pub(crate) fn draw_covered(
     slot: usize,
 ) {
     edges.begin(slot);
-    let Some((x0, x1, y0, y1)) = img.pixel_box(buf.width, buf.height) else {
+    let Some((x0, x1, y0, y1)) = buf.pixel_box(img) else {
         return;
     };
     let (cx, cy, rp) = (img.center.x, img.center.y, 1.0 / img.l[0]);
@@ -73,7 +73,7 @@ pub(crate) fn draw_covered(
             |from, bounds, n| tiles_reached(simd, &tile_row(img, fill, from, ty), bounds, n),
             #[inline(always)]
             |buf, tx| {
-                let (t, t0) = (ty * buf.tiles_x + tx, tx * TILE);
+                let (t, t0) = (buf.tile(tx, ty), tx * TILE);
                 buf.touch_tile(t);
                 let tile = DiskTile {
                     u0: (coord(t0) + 0.5 - cx) as f32,

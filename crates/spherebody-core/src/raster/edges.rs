@@ -152,7 +152,7 @@ mod avx2 {
 #[inline(always)]
 pub(crate) fn draw(buf: &mut Fragments, img: &SphereImage, rank: u32, simd: Simd, c: &mut Candidates, slot: usize) {
     let Some(range) = c.range(slot).filter(|r| !r.is_empty()) else { return };
-    let Some(bx) = img.pixel_box(buf.width, buf.height) else { return };
+    let Some(bx) = buf.pixel_box(img) else { return };
     let mut prepared = false;
     for k in range {
         let (px, py, z) = (c.xs[k] as usize, c.ys[k] as usize, c.zs[k]);

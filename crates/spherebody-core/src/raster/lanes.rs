@@ -331,8 +331,6 @@ mod avx2 {
     #[inline]
     #[target_feature(enable = "avx2")]
     pub(super) unsafe fn disk_tile(chunks: &mut [Chunk; 8], t: &DiskTile, rank: u32, zs: &mut [[f32; 8]; 8]) -> (f32, u64) {
-        let flip = _mm256_set1_epi32(i32::MIN);
-        let rank_flipped = _mm256_set1_epi32((rank ^ 0x8000_0000) as i32);
         let ranks = _mm256_set1_epi32(rank as i32);
         let (half, zero, rp2) = (_mm256_set1_ps(0.5), _mm256_setzero_ps(), _mm256_set1_ps(t.rp2));
         // The lanes' terms, shared by the rows (as `DiskTile::lane`).
@@ -376,14 +374,7 @@ mod avx2 {
                     _mm256_sub_ps(_mm256_set1_ps(cz), _mm256_mul_ps(h, _mm256_set1_ps(inv)))
                 }
             };
-            let mut nearer = _mm256_castps_si256(_mm256_cmp_ps::<_CMP_LT_OQ>(z, d));
-            let tie = _mm256_cmp_ps::<_CMP_EQ_OQ>(z, d);
-            if _mm256_movemask_ps(tie) != 0 {
-                // As deep: the lower rank is in front (rare, so the ranks are read only then).
-                let k = _mm256_loadu_si256(chunk.rank.as_ptr() as *const __m256i);
-                let lower = _mm256_cmpgt_epi32(_mm256_xor_si256(k, flip), rank_flipped);
-                nearer = _mm256_or_si256(nearer, _mm256_and_si256(_mm256_castps_si256(tie), lower));
-            }
+            let nearer = _mm256_castps_si256(_mm256_cmp_ps::<_CMP_LT_OQ>(z, d));
             let take = _mm256_and_si256(nearer, _mm256_castps_si256(covered));
             let d = _mm256_blendv_ps(d, z, _mm256_castsi256_ps(take));
             _mm256_storeu_ps(chunk.depth.as_mut_ptr(), d);

@@ -5,9 +5,11 @@
 //! the true ellipse). Item order never changes the image: depth ties go to a rank that depends
 //! only on each item's geometry and colour.
 
+mod bands;
 mod buffer;
 pub mod camera;
 mod colour_lanes;
+mod crew;
 pub mod coverage;
 mod disks;
 mod edges;
@@ -26,13 +28,13 @@ pub mod yuv;
 
 use crate::collide::Polygon;
 use crate::error::{Error, Result};
-use buffer::Fragments;
+use bands::Band;
 use camera::Camera;
 use ellipse::SphereImage;
 use glam::DVec3;
 use lines::LineBuffer;
-use polygons::{PolygonScratch, ProjectedPolygon};
-use spheres::{Fill, SphereScratch};
+use polygons::ProjectedPolygon;
+use spheres::Fill;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Mode {
@@ -118,13 +120,20 @@ enum Item {
 }
 
 /// Reusable buffers: drawing many frames with one `Renderer` allocates nothing per frame.
+/// The solid modes can draw a picture as bands of rows on several threads
+/// (`Renderer::with_threads`), with the same bytes as on one.
 #[derive(Default)]
 pub struct Renderer {
-    frags: Fragments,
+    /// The buffers of the bands drawn last (one per band).
+    bands: Vec<Band>,
+    /// Threads a picture may be drawn on: 1 (the default), or 0 for one per core.
+    threads: usize,
+    /// Keep every tile's depth bound at +∞ (tests: nothing is skipped).
+    no_cull: bool,
+    /// Tests: this many bands on `threads` threads, however little the work.
+    #[cfg(test)]
+    forced_bands: usize,
     lines: LineBuffer,
-    sphere_scratch: SphereScratch,
-    candidates: edges::Candidates,
-    poly: PolygonScratch,
     /// The spheres' images, from the nearest front point to the farthest (the drawing order,
     /// kept in memory order so that drawing walks them in sequence).
     images: Vec<SphereImage>,
@@ -184,22 +193,33 @@ fn geometry_hash(s: &[f64; 4], c: [f64; 3]) -> u64 {
 }
 
 impl Renderer {
+    /// A renderer that draws on the calling thread.
     pub fn new() -> Renderer {
-        Renderer::default()
+        Renderer { threads: 1, ..Renderer::default() }
+    }
+
+    /// A renderer that draws the solid modes' larger pictures as bands on up to `threads`
+    /// threads (0: one per core); the bytes are the same.
+    pub fn with_threads(threads: usize) -> Renderer {
+        Renderer { threads, ..Renderer::default() }
     }
 
     /// A renderer that runs only the portable loops.
     #[cfg(test)]
     pub(crate) fn portable() -> Renderer {
-        Renderer { portable: true, ..Renderer::default() }
+        Renderer { portable: true, ..Renderer::new() }
     }
 
     /// A renderer that skips no tile.
     #[cfg(test)]
     pub(crate) fn without_culling() -> Renderer {
-        let mut r = Renderer::default();
-        r.frags.no_cull = true;
-        r
+        Renderer { no_cull: true, ..Renderer::new() }
+    }
+
+    /// A renderer that draws in `bands` bands (whatever the work) on up to `threads` threads.
+    #[cfg(test)]
+    pub(crate) fn in_bands(bands: usize, threads: usize) -> Renderer {
+        Renderer { forced_bands: bands, threads, ..Renderer::new() }
     }
 
     /// Projects the scene and ranks its items (shared by raster and SVG output).
@@ -316,22 +336,26 @@ impl Renderer {
             self.lines.resolve(style.background, |rank| colors[rank as usize], out);
             return Ok(());
         }
-        self.frags.reset(cam.width, cam.height);
         self.simd = if self.portable { lanes::Simd::portable() } else { lanes::Simd::detect() };
+        bands::draw(self, cam, mode, style, out);
+        Ok(())
+    }
+
+    /// The solid modes' work on one band (its rows of the picture into `out`).
+    fn draw_band(&self, band: &mut Band, cam: &Camera, mode: Mode, style: &Style, out: &mut [u8]) {
         #[cfg(target_arch = "x86_64")]
         if self.simd.avx2() {
             // SAFETY: the CPU has the features the function is compiled for (`Simd::detect`).
-            unsafe { self.draw_solid_avx2(cam, mode, style, out) };
-            return Ok(());
+            unsafe { self.draw_solid_avx2(band, cam, mode, style, out) };
+            return;
         }
-        self.draw_solid(cam, mode, style, out);
-        Ok(())
+        self.draw_solid(band, cam, mode, style, out);
     }
 
     /// The solid modes' work, compiled twice (portable, and AVX2 so the spans vectorise): the
     /// same IEEE operations in the same order, so both draw the same bytes.
     #[inline(always)]
-    fn draw_solid(&mut self, cam: &Camera, mode: Mode, style: &Style, out: &mut [u8]) {
+    fn draw_solid(&self, band: &mut Band, cam: &Camera, mode: Mode, style: &Style, out: &mut [u8]) {
         let fill = match mode {
             Mode::Disks => Fill::Constant,
             Mode::ExactDisks => Fill::Exact,
@@ -341,31 +365,32 @@ impl Renderer {
         // covered pixels of every item before any anti-aliased edge, so that hidden edges
         // fail the depth test before their coverage is computed (the image does not depend on
         // the order).
-        self.candidates.clear();
+        let Band { frags, sphere_scratch, candidates, poly } = band;
+        candidates.clear();
         let simd = self.simd;
         for (slot, img) in self.images.iter().enumerate() {
             let rank = slot as u32;
             if img.is_orthographic() {
-                disks::draw_covered(&mut self.frags, img, rank, fill, simd, &mut self.candidates, slot);
+                disks::draw_covered(frags, img, rank, fill, simd, candidates, slot);
             } else {
-                spheres::draw_covered(&mut self.frags, img, rank, fill, simd, &mut self.sphere_scratch, &mut self.candidates, slot);
+                spheres::draw_covered(frags, img, rank, fill, simd, sphere_scratch, candidates, slot);
             }
         }
         for (p, &rank) in self.projected.iter().zip(&self.polygon_rank) {
-            polygons::draw(&mut self.frags, cam, p, rank, mode == Mode::Disks, fill == Fill::Antialiased, &mut self.poly);
+            polygons::draw(frags, cam, p, rank, mode == Mode::Disks, fill == Fill::Antialiased, poly);
         }
         if fill == Fill::Antialiased {
             for (slot, img) in self.images.iter().enumerate() {
-                edges::draw(&mut self.frags, img, slot as u32, simd, &mut self.candidates, slot);
+                edges::draw(frags, img, slot as u32, simd, candidates, slot);
             }
         }
-        resolve::resolve(self, cam, mode, style, out);
+        resolve::resolve(self, frags, cam, mode, style, out);
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    unsafe fn draw_solid_avx2(&mut self, cam: &Camera, mode: Mode, style: &Style, out: &mut [u8]) {
-        self.draw_solid(cam, mode, style, out)
+    unsafe fn draw_solid_avx2(&self, band: &mut Band, cam: &Camera, mode: Mode, style: &Style, out: &mut [u8]) {
+        self.draw_solid(band, cam, mode, style, out)
     }
 
     fn draw_lines(&mut self, cam: &Camera, scene: &Scene, mode: Mode, style: &Style) {

@@ -3,14 +3,15 @@
 //! behind). Grey level by depth (the seed's depth cueing: closer lighter); in the shaded mode,
 //! Lambert lighting from the per-pixel normal (free on a sphere, the plane's on a polygon).
 
-use super::buffer::{key_depth, key_rank, EMPTY, PARTIALS, TILE};
+use super::buffer::{key_depth, key_rank, Fragments, EMPTY, PARTIALS, TILE};
 use super::camera::{Camera, Projection};
 use super::colour_lanes::{edge_pixels, plain_pixels, row_lanes, shaded_pixels, Palette, Shading};
 use super::{Item, Mode, Renderer, Style};
 use glam::DVec3;
 
+/// The colours of band `f`'s rows, into `out` (those rows of the picture).
 #[inline(always)]
-pub(super) fn resolve(r: &Renderer, cam: &Camera, mode: Mode, style: &Style, out: &mut [u8]) {
+pub(super) fn resolve(r: &Renderer, f: &Fragments, cam: &Camera, mode: Mode, style: &Style, out: &mut [u8]) {
     let w = cam.width;
     let (zn, zf) = r.depth_range;
     let (near, far) = (style.near_far[0] as f32, style.near_far[1] as f32);
@@ -32,7 +33,6 @@ pub(super) fn resolve(r: &Renderer, cam: &Camera, mode: Mode, style: &Style, out
     };
     let bg = style.background.map(|c| c as f32);
     let bg_px = style.background_px();
-    let f = &r.frags;
     let mut overflow = f.overflow.clone();
     overflow.sort_unstable_by(|a, b| (a.0, a.1).cmp(&(b.0, b.1)));
     let mut many: Vec<(u64, f32)> = Vec::new();
@@ -95,20 +95,22 @@ pub(super) fn resolve(r: &Renderer, cam: &Camera, mode: Mode, style: &Style, out
     // Tile by tile: runs of tiles nothing was drawn into are background; a drawn tile's rows
     // go eight pixels at a time where the tile is whole (the lanes' forms), pixel by pixel in
     // the picture's last, partial column of tiles.
-    let (th, tw) = (f.height.div_ceil(TILE), f.tiles_x);
-    let string_store = out.len() > STRING_STORE_ABOVE;
+    let tw = f.tiles_x;
+    let string_store = f.width * f.height * 4 > STRING_STORE_ABOVE;
+    // Offsets in `out` are from the band's first row.
+    let base = f.y0 * w;
     // A tile row of background (one copy of 32 bytes, not a call to the fill).
     let bg_row: [u8; 4 * TILE] = std::array::from_fn(|b| bg_px[b % 4]);
-    for ty in 0..th {
-        let rows = ty * TILE..(ty * TILE + TILE).min(f.height);
+    for ty in f.y0 / TILE..f.y1.div_ceil(TILE) {
+        let rows = ty * TILE..(ty * TILE + TILE).min(f.y1);
         let mut tx = 0;
         while tx < tw {
-            let t = ty * tw + tx;
+            let t = f.tile(tx, ty);
             if !f.used[t] {
-                let run = f.used[t..ty * tw + tw].iter().position(|&u| u).unwrap_or(tw - tx);
+                let run = f.used[t..t - tx + tw].iter().position(|&u| u).unwrap_or(tw - tx);
                 let (a, b) = (tx * TILE, ((tx + run) * TILE).min(w));
                 for py in rows.clone() {
-                    fill_run(&mut out[(py * w + a) * 4..(py * w + b) * 4], bg_px, string_store);
+                    fill_run(&mut out[(py * w - base + a) * 4..(py * w - base + b) * 4], bg_px, string_store);
                 }
                 tx += run;
                 continue;
@@ -116,7 +118,7 @@ pub(super) fn resolve(r: &Renderer, cam: &Camera, mode: Mode, style: &Style, out
             let px = tx * TILE;
             for py in rows.clone() {
                 let i = f.at(px, py);
-                let row = &mut out[(py * w + px) * 4..(py * w + (px + TILE).min(w)) * 4];
+                let row = &mut out[(py * w - base + px) * 4..(py * w - base + (px + TILE).min(w)) * 4];
                 if px + TILE > w {
                     for l in 0..w - px {
                         row[4 * l..4 * l + 4].copy_from_slice(&pixel(i + l, px + l, py));

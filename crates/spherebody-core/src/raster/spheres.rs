@@ -117,7 +117,7 @@ fn nearest(img: &SphereImage, fill: Fill) -> f64 {
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fill: Fill, simd: Simd, s: &mut SphereScratch, edges: &mut Candidates, slot: usize) {
     edges.begin(slot);
-    let Some((x0, x1, y0, y1)) = img.pixel_box(buf.width, buf.height) else { return };
+    let Some((x0, x1, y0, y1)) = buf.pixel_box(img) else { return };
     let aa = fill == Fill::Antialiased;
     s.rows.clear();
     if aa {

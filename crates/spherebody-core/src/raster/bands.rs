@@ -1,0 +1,125 @@
+//! A solid-mode picture drawn as bands of rows, each with buffers of its own, side by side on
+//! threads. Every band draws every item clipped to its rows, and a pixel's fragments come
+//! from the same computations whatever band holds it, so the bytes are those of one band.
+//! The rows are split by an estimate of the work in them: the pixels of the items' boxes
+//! (what the tile tests and edges cost), plus a share for each pixel's colour or background.
+
+use super::buffer::{Fragments, TILE};
+use super::crew::crew;
+use super::camera::Camera;
+use super::edges::Candidates;
+use super::polygons::PolygonScratch;
+use super::spheres::SphereScratch;
+use super::{Mode, Renderer, Style};
+use std::sync::Mutex;
+
+/// One band's buffers, kept between frames.
+#[derive(Default)]
+pub(crate) struct Band {
+    pub frags: Fragments,
+    pub sphere_scratch: SphereScratch,
+    pub candidates: Candidates,
+    pub poly: PolygonScratch,
+}
+
+/// A band and its rows of the picture, for the thread that draws them.
+type BandJob<'a> = (&'a mut Band, &'a mut [u8]);
+
+/// Estimated work below which a band is not worth a thread of its own, in box pixels (the
+/// 640 × 480 benchmark body has about 500,000, some 0.45 ms on one core; waking a thread
+/// costs tens of µs).
+const WORK_PER_BAND: f64 = 60_000.0;
+
+/// What one pixel's colour (or background) costs against one box pixel of an item.
+const PIXEL_SHARE: f64 = 0.125;
+
+/// Draws the solid modes' picture into `out`, as one band or as several on threads.
+pub(super) fn draw(r: &mut Renderer, cam: &Camera, mode: Mode, style: &Style, out: &mut [u8]) {
+    let threads = if r.threads == 0 { std::thread::available_parallelism().map_or(1, |n| n.get()) } else { r.threads };
+    #[cfg(test)]
+    let (wanted, min_work) = if r.forced_bands > 0 { (r.forced_bands, 0.0) } else { (threads, WORK_PER_BAND) };
+    #[cfg(not(test))]
+    let (wanted, min_work) = (threads, WORK_PER_BAND);
+    let rows = if wanted > 1 { split(r, cam, wanted, min_work) } else { vec![(0, cam.height)] };
+    let mut bands = std::mem::take(&mut r.bands);
+    if bands.len() < rows.len() {
+        bands.resize_with(rows.len(), Band::default);
+    }
+    let bands_used = &mut bands[..rows.len()];
+    for (band, &rows) in bands_used.iter_mut().zip(&rows) {
+        band.frags.no_cull = r.no_cull;
+        band.frags.reset(cam.width, cam.height, rows);
+    }
+    let this = &*r;
+    if let [band] = bands_used {
+        this.draw_band(band, cam, mode, style, out);
+    } else {
+        // Each band's rows of the picture, as slices of their own.
+        let mut jobs = Vec::with_capacity(bands_used.len());
+        let mut rest = out;
+        for band in bands_used.iter_mut() {
+            let (head, tail) = rest.split_at_mut((band.frags.y1 - band.frags.y0) * cam.width * 4);
+            jobs.push((band, head));
+            rest = tail;
+        }
+        // Band k on the crew's thread k (the caller's for band 0), the same each frame.
+        let jobs: Vec<Mutex<Option<BandJob>>> = jobs.into_iter().map(|j| Mutex::new(Some(j))).collect();
+        let job = |k: usize| {
+            if let Some((band, out)) = jobs[k].lock().ok().and_then(|mut j| j.take()) {
+                this.draw_band(band, cam, mode, style, out);
+            }
+        };
+        match crew().try_lock() {
+            Ok(mut crew) if threads > 1 => crew.run(jobs.len().min(threads), &|k| (k..jobs.len()).step_by(threads).for_each(job)),
+            // One thread, or the crew is drawing another picture: the bands one after another.
+            _ => (0..jobs.len()).for_each(job),
+        }
+    }
+    r.bands = bands;
+}
+
+/// Up to `n` bands of whole tile rows, [y0, y1) each, with about equal work and at least
+/// `min_work` each.
+fn split(r: &Renderer, cam: &Camera, n: usize, min_work: f64) -> Vec<(usize, usize)> {
+    let (w, h) = (cam.width, cam.height);
+    // Per pixel row, the width of the boxes over it, as differences (added up below).
+    let mut diff = vec![0.0f64; h + 1];
+    let mut add = |x0: usize, x1: usize, y0: usize, y1: usize| {
+        diff[y0] += (x1 - x0) as f64;
+        diff[y1] -= (x1 - x0) as f64;
+    };
+    for img in &r.images {
+        if let Some((x0, x1, y0, y1)) = img.pixel_box(w, h) {
+            add(x0, x1, y0, y1);
+        }
+    }
+    for p in &r.projected {
+        let (lo, hi) = p.points.iter().fold((glam::DVec2::INFINITY, glam::DVec2::NEG_INFINITY), |(lo, hi), q| (lo.min(*q), hi.max(*q)));
+        let clamp = |v: f64, n: usize| v.floor().clamp(0.0, n as f64) as usize;
+        let (x0, x1, y0, y1) = (clamp(lo.x, w), (clamp(hi.x, w) + 1).min(w), clamp(lo.y, h), (clamp(hi.y, h) + 1).min(h));
+        if x0 < x1 && y0 < y1 {
+            add(x0, x1, y0, y1);
+        }
+    }
+    let tile_rows = h.div_ceil(TILE);
+    let mut work = vec![0.0f64; tile_rows];
+    let mut width = 0.0;
+    for (y, d) in diff[..h].iter().enumerate() {
+        width += d;
+        work[y / TILE] += width + PIXEL_SHARE * w as f64;
+    }
+    let total: f64 = work.iter().sum();
+    let n = n.min(tile_rows).min(if min_work > 0.0 { (total / min_work) as usize } else { n }).max(1);
+    // Cut where the running sum passes each k/n of the total.
+    let mut rows = Vec::with_capacity(n);
+    let (mut start, mut sum) = (0, 0.0);
+    for (ty, wk) in work.iter().enumerate() {
+        sum += wk;
+        if rows.len() + 1 < n && sum >= total * (rows.len() + 1) as f64 / n as f64 && ty + 1 < tile_rows {
+            rows.push((start, (ty + 1) * TILE));
+            start = (ty + 1) * TILE;
+        }
+    }
+    rows.push((start, h));
+    rows
+}
