@@ -211,6 +211,45 @@ def test_renderer_reuse_and_out_array():
         r.render(STATE, ORTHO, out=np.zeros((8, 8, 4), np.uint8))
 
 
+def test_threads_draw_the_same_bytes():
+    # A picture large enough to be drawn in bands: the same bytes on one thread, on two, on
+    # one per core, and from a reused renderer.
+    cam = sb.Camera.look_at(EYE_P, TARGET, width=640, height=480, fov_deg=50)
+    reused = sb.Renderer(threads=2)
+    for mode in ["disks", "exact", "antialiased", "shaded"]:
+        one = sb.render(STATE, cam, mode=mode, environment=ENV, threads=1)
+        assert (one[..., :3] != 0).any(axis=-1).sum() > 20_000, "the body and the environment fill the picture"
+        for threads in (2, 3, 0):
+            np.testing.assert_array_equal(sb.render(STATE, cam, mode=mode, environment=ENV, threads=threads), one)
+        for _ in range(3):
+            np.testing.assert_array_equal(reused.render(STATE, cam, mode=mode, environment=ENV), one)
+
+
+def test_a_forked_child_draws_on_threads():
+    # The parent's helper threads are not in a child made by fork() (multiprocessing's
+    # default on Linux): the child draws on threads of its own, and does not wait for theirs.
+    import os
+    import time
+    import warnings
+
+    cam = sb.Camera.look_at(EYE_O, TARGET, width=640, height=480, ortho_height_m=2.0)
+    want = sb.render(STATE, cam, threads=2)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)  # fork() in a process with threads
+        pid = os.fork()
+    if pid == 0:
+        ok = all(np.array_equal(sb.render(STATE, cam, threads=2), want) for _ in range(3))
+        os._exit(0 if ok else 1)
+    deadline = time.monotonic() + 30.0
+    while (done := os.waitpid(pid, os.WNOHANG))[0] == 0 and time.monotonic() < deadline:
+        time.sleep(0.05)
+    if done[0] == 0:
+        os.kill(pid, 9)
+        os.waitpid(pid, 0)
+        pytest.fail("the forked child hung drawing on threads")
+    assert os.waitstatus_to_exitcode(done[1]) == 0, "the forked child drew other bytes"
+
+
 def test_calibrated_camera_equals_look_at():
     R, t = ref.camera_frame(EYE_P, TARGET)
     f = 0.5 * 80 / np.tan(np.radians(25))

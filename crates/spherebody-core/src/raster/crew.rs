@@ -45,6 +45,9 @@ struct Helper {
 #[derive(Default)]
 pub(crate) struct Crew {
     helpers: Vec<Helper>,
+    /// The process they belong to: a child made by fork() (Python's multiprocessing) has
+    /// none of its parent's threads, so it starts a crew of its own.
+    pid: u32,
 }
 
 /// The process's crew: one picture at a time uses it (another, on another thread at the same
@@ -82,6 +85,12 @@ impl Crew {
     /// Runs `job(0)` on the calling thread and `job(1)`, … `job(n − 1)` on helpers, and returns
     /// when all have finished (a helper's panic is resumed here).
     pub fn run(&mut self, n: usize, job: &(dyn Fn(usize) + Sync)) {
+        if self.pid != std::process::id() {
+            // The parent's helpers: their threads are not in this process (not detached or
+            // joined, which would act on the parent's threads; their memory is left as is).
+            std::mem::forget(std::mem::take(&mut self.helpers));
+            self.pid = std::process::id();
+        }
         while self.helpers.len() + 1 < n {
             let slot = Arc::new(Slot { state: AtomicU32::new(IDLE), job: UnsafeCell::new(None), panic: UnsafeCell::new(None) });
             let theirs = Arc::clone(&slot);
