@@ -1,13 +1,15 @@
-"""Drawing the posed default body's spheres as anti-aliased, depth-ordered disks, one core:
-spherebody against skia-python, aggdraw and moderngl (llvmpipe, Mesa's CPU OpenGL) on the
-same spheres, camera and image sizes; then 100 bodies at 1080p and PNG encoding.
+"""Drawing the posed default body's spheres as anti-aliased, depth-ordered disks: spherebody
+against skia-python, aggdraw and moderngl (llvmpipe, Mesa's CPU OpenGL) on the same spheres,
+camera and image sizes, on one core (the issue's benchmark) and on two (spherebody's picture
+in bands on two threads, llvmpipe on two threads, its default here and how the GUIDE measured
+it; skia and aggdraw draw a canvas on one thread); then 100 bodies at 1080p and PNG encoding.
 
 Peers have no depth buffer for disks, so they get the spheres sorted back to front (the
 painter's algorithm) and a depth-cued grey per disk; moderngl draws instanced impostor quads
 with a depth test and the common `clamp(r − d + 0.5)` edge. spherebody draws exact-depth disks
 with exact coverage. Every method produces an RGBA array in memory; times are medians.
 
-    make bench        (or: .venv/bin/python bench/render_bench.py [--repeats N] [--seconds S])
+    make bench        (or: .venv/bin/python bench/render_bench.py [--repeats N] [--seconds S] [--cores N])
 """
 
 from __future__ import annotations
@@ -16,10 +18,11 @@ import argparse
 import math
 import os
 import statistics
+import subprocess
+import sys
 import time
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-os.environ.setdefault("LP_NUM_THREADS", "1")  # llvmpipe: one core, like the others
 
 import numpy as np
 
@@ -154,19 +157,17 @@ def bench_moderngl(uv, r, grey, depth, w, h):
     return draw, renderer
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--repeats", type=int, default=50, help="at least this many frames per method")
-    ap.add_argument("--seconds", type=float, default=0.5, help="and at least this long per method")
-    args = ap.parse_args()
-    print("310 anti-aliased, depth-ordered spheres of the posed default body; median ms per frame (one core)")
+def display(cores: int, args: argparse.Namespace) -> None:
+    """The table of one core count; llvmpipe reads its thread count (LP_NUM_THREADS, set by
+    `main`) when moderngl makes its context."""
+    print(f"310 anti-aliased, depth-ordered spheres of the posed default body; median ms per frame ({cores} core{'s' if cores > 1 else ''})")
     print(f"{'image':>10} {'method':<36} {'ms':>8} {'vs spherebody':>14}")
     for w, h in SIZES:
         states, spheres, cam, extent = scene(1, w, h)
         uv, r, grey, depth = projected(spheres, cam, extent)
-        renderer, out = sb.Renderer(), np.zeros((h, w, 4), np.uint8)
+        renderer, out = sb.Renderer(threads=cores), np.zeros((h, w, 4), np.uint8)
         ours = median_ms(lambda: renderer.render(states[0], cam, mode="antialiased", out=out), args.repeats, args.seconds)
-        rows = [("spherebody (exact depth, exact coverage)", ours)]
+        rows = [(f"spherebody ({cores} thread{'s' if cores > 1 else ''}, exact)", ours)]
         for name, make in (("skia-python (painter's order)", bench_skia), ("aggdraw (painter's order)", bench_aggdraw)):
             try:
                 rows.append((name, median_ms(make(uv, r, grey, w, h), args.repeats, args.seconds)))
@@ -174,7 +175,7 @@ def main() -> None:
                 rows.append((f"{name}: not installed ({e.name})", float("nan")))
         try:
             draw, gl = bench_moderngl(uv, r, grey, depth, w, h)
-            rows.append((f"moderngl on {gl.split(' (')[0]}", median_ms(draw, args.repeats, args.seconds)))
+            rows.append((f"moderngl on {gl.split(' (')[0]}, {os.environ['LP_NUM_THREADS']} thr.", median_ms(draw, args.repeats, args.seconds)))
         except Exception as e:  # no GL on this machine: say so rather than fail
             rows.append((f"moderngl: unavailable ({type(e).__name__})", float("nan")))
         for name, ms in rows:
@@ -183,10 +184,31 @@ def main() -> None:
         if peers:
             target = TARGET_MS[(w, h)]
             print(f"{w}x{h:<5} best peer / spherebody: {min(peers) / ours:.1f}x (target 5x); {ours:.3f} ms against the issue's {target} ms")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--repeats", type=int, default=50, help="at least this many frames per method")
+    ap.add_argument("--seconds", type=float, default=0.5, help="and at least this long per method")
+    ap.add_argument("--cores", type=int, help="only the display table on this many cores")
+    args = ap.parse_args()
+    if args.cores:
+        os.environ["LP_NUM_THREADS"] = str(args.cores)
+        display(args.cores, args)
+        return
+    os.environ["LP_NUM_THREADS"] = "1"
+    display(1, args)
+    # Two cores in a process of its own: llvmpipe's thread count is fixed when Mesa loads.
+    sys.stdout.flush()
+    print()
+    subprocess.run([sys.executable, __file__, "--cores", "2", "--repeats", str(args.repeats), "--seconds", str(args.seconds)], check=True)
+    print()
     states, spheres, cam, _ = scene(100, 1920, 1080)
-    renderer, out = sb.Renderer(), np.zeros((1080, 1920, 4), np.uint8)
-    ms = median_ms(lambda: renderer.render(states, cam, mode="antialiased", out=out), max(5, args.repeats // 5))
-    print(f"100 bodies ({len(spheres)} spheres) at 1920x1080, antialiased: {ms:.2f} ms per frame")
+    out = np.zeros((1080, 1920, 4), np.uint8)
+    for cores in (1, 2):
+        renderer = sb.Renderer(threads=cores)
+        ms = median_ms(lambda: renderer.render(states, cam, mode="antialiased", out=out), max(5, args.repeats // 5))
+        print(f"100 bodies ({len(spheres)} spheres) at 1920x1080, antialiased, {cores} thread{'s' if cores > 1 else ''}: {ms:.2f} ms per frame")
     print("\nPNG encoding of the 1920x1080 picture (median ms)")
     enc = median_ms(lambda: sb.write_png(out), 10)
     print(f"  spherebody.write_png (fdeflate fast): {enc:8.2f}")

@@ -374,6 +374,8 @@ mod avx2 {
                     _mm256_sub_ps(_mm256_set1_ps(cz), _mm256_mul_ps(h, _mm256_set1_ps(inv)))
                 }
             };
+            // Pass 1 draws in rank order: what is already here has a lower rank and wins a
+            // tie, so strictly nearer is the whole rule (the portable form states it in full).
             let nearer = _mm256_castps_si256(_mm256_cmp_ps::<_CMP_LT_OQ>(z, d));
             let take = _mm256_and_si256(nearer, _mm256_castps_si256(covered));
             let d = _mm256_blendv_ps(d, z, _mm256_castsi256_ps(take));
