@@ -101,39 +101,25 @@ fn bands_on_threads_draw_the_same_bytes() {
 }
 
 #[test]
-fn a_renderer_whose_bands_move_draws_each_frame_afresh() {
-    // Band buffers are kept between frames and reused for other rows (and sizes): a frame
-    // drawn after others in other bands is the same as from a new renderer.
-    let spheres = two_bodies();
-    let polygons = floor_and_panel();
-    let scene = Scene { spheres: &spheres, polygons: &polygons, ..Scene::default() };
-    let few = Scene { spheres: &spheres[..60], ..Scene::default() };
-    let mut r = Renderer::in_bands(3, 2);
-    for (k, cam) in cameras().iter().chain(cameras().iter().rev()).enumerate() {
-        for mode in [Mode::ExactDisks, Mode::Antialiased] {
-            r.forced_bands = 2 + (k + mode as usize) % 4;
-            draw(&mut r, cam, &scene, mode);
-            r.forced_bands = 2 + (k + 1) % 3;
-            let want = draw(&mut Renderer::new(), cam, &few, mode);
-            assert_eq!(differing(&draw(&mut r, cam, &few, mode), &want), 0, "{mode:?} {}x{}", cam.width, cam.height);
-        }
-    }
-}
-
-#[test]
 fn a_reused_renderer_draws_each_frame_afresh() {
     // The frame before touches tiles (spheres and polygons) that the next one does not: only
-    // the tiles drawn into are cleared, so any left stale would show.
+    // the tiles drawn into are cleared, so any left stale would show. A banded renderer's
+    // buffers are also reused for other rows (its bands move between frames) and sizes.
     let spheres = two_bodies();
     let polygons = floor_and_panel();
     let scene = Scene { spheres: &spheres, polygons: &polygons, ..Scene::default() };
     let few = Scene { spheres: &spheres[..40], ..Scene::default() };
-    for cam in cameras() {
+    let mut banded = Renderer::in_bands(3, 2);
+    for (k, cam) in cameras().iter().chain(cameras().iter().rev()).enumerate() {
         let mut r = Renderer::new();
         for mode in SOLID {
-            let want = draw(&mut Renderer::new(), &cam, &few, mode);
-            draw(&mut r, &cam, &scene, mode);
-            assert_eq!(differing(&draw(&mut r, &cam, &few, mode), &want), 0, "{mode:?} {}x{}", cam.width, cam.height);
+            let want = draw(&mut Renderer::new(), cam, &few, mode);
+            draw(&mut r, cam, &scene, mode);
+            assert_eq!(differing(&draw(&mut r, cam, &few, mode), &want), 0, "{mode:?} {}x{}", cam.width, cam.height);
+            banded.forced_bands = 2 + (k + mode as usize) % 4;
+            draw(&mut banded, cam, &scene, mode);
+            banded.forced_bands = 2 + (k + 1) % 3;
+            assert_eq!(differing(&draw(&mut banded, cam, &few, mode), &want), 0, "{mode:?} {}x{} in bands", cam.width, cam.height);
         }
     }
 }
