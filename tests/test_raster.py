@@ -225,6 +225,22 @@ def test_threads_draw_the_same_bytes():
             np.testing.assert_array_equal(reused.render(STATE, cam, mode=mode, environment=ENV), one)
 
 
+def test_pictures_drawn_at_once_from_several_threads_are_right():
+    # One picture at a time has the helper threads; the others, drawn at the same moment,
+    # draw their bands on their own thread. Every picture still has its own bytes.
+    from concurrent.futures import ThreadPoolExecutor
+
+    cams = [sb.Camera.look_at(EYE_O, TARGET, width=640 - 32 * k, height=480, ortho_height_m=2.0) for k in range(4)]
+    want = [sb.render(STATE, cam, mode="shaded", threads=1) for cam in cams]
+
+    def frames(k):
+        r = sb.Renderer(threads=2)
+        return all(np.array_equal(r.render(STATE, cams[k], mode="shaded"), want[k]) for _ in range(15))
+
+    with ThreadPoolExecutor(4) as pool:
+        assert all(pool.map(frames, range(4)))
+
+
 def test_a_forked_child_draws_on_threads():
     # The parent's helper threads are not in a child made by fork() (multiprocessing's
     # default on Linux): the child draws on threads of its own, and does not wait for theirs.
