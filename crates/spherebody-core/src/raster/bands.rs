@@ -35,7 +35,7 @@ const PIXEL_SHARE: f64 = 0.125;
 
 /// Draws the solid modes' picture into `out`, as one band or as several on threads.
 pub(super) fn draw(r: &mut Renderer, cam: &Camera, mode: Mode, style: &Style, out: &mut [u8]) {
-    let threads = if r.threads == 0 { std::thread::available_parallelism().map_or(1, |n| n.get()) } else { r.threads };
+    let threads = r.threads.max(1);
     #[cfg(test)]
     let (wanted, min_work) = if r.forced_bands > 0 { (r.forced_bands, 0.0) } else { (threads, WORK_PER_BAND) };
     #[cfg(not(test))]

@@ -83,7 +83,8 @@ fn helper_loop(slot: &Slot) {
 
 impl Crew {
     /// Runs `job(0)` on the calling thread and `job(1)`, … `job(n − 1)` on helpers, and returns
-    /// when all have finished (a helper's panic is resumed here).
+    /// when all have finished (a helper's panic is resumed here). Jobs for helpers that could
+    /// not be started (the system refused a thread) run on the calling thread after job 0.
     pub fn run(&mut self, n: usize, job: &(dyn Fn(usize) + Sync)) {
         if self.pid != std::process::id() {
             // The parent's helpers: their threads are not in this process (not detached or
@@ -94,16 +95,14 @@ impl Crew {
         while self.helpers.len() + 1 < n {
             let slot = Arc::new(Slot { state: AtomicU32::new(IDLE), job: UnsafeCell::new(None), panic: UnsafeCell::new(None) });
             let theirs = Arc::clone(&slot);
-            let thread = std::thread::Builder::new()
-                .name(format!("spherebody-band-{}", self.helpers.len() + 1))
-                .spawn(move || helper_loop(&theirs))
-                .expect("a helper thread");
+            let spawned = std::thread::Builder::new().name(format!("spherebody-band-{}", self.helpers.len() + 1)).spawn(move || helper_loop(&theirs));
+            let Ok(thread) = spawned else { break };
             self.helpers.push(Helper { slot, thread });
         }
         // SAFETY (the lifetime erased): `Wait` below waits for every posted helper before this
         // function returns or unwinds.
         let erased: Job = unsafe { std::mem::transmute::<*const (dyn Fn(usize) + Sync + '_), Job>(job as *const _) };
-        let posted = &self.helpers[..n.saturating_sub(1)];
+        let posted = &self.helpers[..n.saturating_sub(1).min(self.helpers.len())];
         for (k, h) in posted.iter().enumerate() {
             // SAFETY: the helper is IDLE, so it does not read the job until POSTED.
             unsafe { *h.slot.job.get() = Some((erased, k + 1)) };
@@ -123,6 +122,7 @@ impl Crew {
         }
         let wait = Wait(posted);
         job(0);
+        (posted.len() + 1..n).for_each(job);
         drop(wait);
         for h in posted {
             // SAFETY: the helper is IDLE again (after DONE, Acquire).

@@ -126,7 +126,7 @@ enum Item {
 pub struct Renderer {
     /// The buffers of the bands drawn last (one per band).
     bands: Vec<Band>,
-    /// Threads a picture may be drawn on: 1 (the default), or 0 for one per core.
+    /// Threads a picture may be drawn on (0, the default, as 1).
     threads: usize,
     /// Keep every tile's depth bound at +∞ (tests: nothing is skipped).
     no_cull: bool,
@@ -193,14 +193,15 @@ fn geometry_hash(s: &[f64; 4], c: [f64; 3]) -> u64 {
 }
 
 impl Renderer {
-    /// A renderer that draws on the calling thread.
+    /// A renderer that draws on the calling thread (as `Renderer::default()`).
     pub fn new() -> Renderer {
-        Renderer { threads: 1, ..Renderer::default() }
+        Renderer::default()
     }
 
     /// A renderer that draws the solid modes' larger pictures as bands on up to `threads`
     /// threads (0: one per core); the bytes are the same.
     pub fn with_threads(threads: usize) -> Renderer {
+        let threads = if threads == 0 { std::thread::available_parallelism().map_or(1, |n| n.get()) } else { threads };
         Renderer { threads, ..Renderer::default() }
     }
 
