@@ -2,7 +2,10 @@
 //! threads. Every band draws every item clipped to its rows, and a pixel's fragments come
 //! from the same computations whatever band holds it, so the bytes are those of one band.
 //! The rows are split by an estimate of the work in them: the pixels of the items' boxes
-//! (what the tile tests and edges cost), plus a share for each pixel's colour or background.
+//! (what the tile tests and edges cost), plus a share for each pixel's colour or background,
+//! corrected per band by the time each band of the last frame took for its estimate (frames
+//! of one scene follow each other, and the box pixels of a limb and of the floor cost
+//! differently): the split is timing-driven, the bytes are not.
 
 use super::buffer::{Fragments, TILE};
 use super::crew::crew;
@@ -12,6 +15,7 @@ use super::polygons::PolygonScratch;
 use super::spheres::SphereScratch;
 use super::{Mode, Renderer, Style};
 use std::sync::Mutex;
+use std::time::Instant;
 
 /// One band's buffers, kept between frames.
 #[derive(Default)]
@@ -20,6 +24,8 @@ pub(crate) struct Band {
     pub sphere_scratch: SphereScratch,
     pub candidates: Candidates,
     pub poly: PolygonScratch,
+    /// How long it took to draw in the last frame (seconds).
+    pub secs: f64,
 }
 
 /// A band and its rows of the picture, for the thread that draws them.
@@ -46,6 +52,7 @@ pub(super) fn draw(r: &mut Renderer, cam: &Camera, mode: Mode, style: &Style, ou
         bands.resize_with(rows.len(), Band::default);
     }
     let bands_used = &mut bands[..rows.len()];
+    r.bands_drawn = rows.len();
     for (band, &rows) in bands_used.iter_mut().zip(&rows) {
         band.frags.no_cull = r.no_cull;
         band.frags.reset(cam.width, cam.height, rows);
@@ -66,7 +73,9 @@ pub(super) fn draw(r: &mut Renderer, cam: &Camera, mode: Mode, style: &Style, ou
         let jobs: Vec<Mutex<Option<BandJob>>> = jobs.into_iter().map(|j| Mutex::new(Some(j))).collect();
         let job = |k: usize| {
             if let Some((band, out)) = jobs[k].lock().ok().and_then(|mut j| j.take()) {
+                let start = Instant::now();
                 this.draw_band(band, cam, mode, style, out);
+                band.secs = start.elapsed().as_secs_f64();
             }
         };
         match crew().try_lock() {
@@ -110,15 +119,32 @@ fn split(r: &Renderer, cam: &Camera, n: usize, min_work: f64) -> Vec<(usize, usi
     }
     let total: f64 = work.iter().sum();
     let n = n.min(tile_rows).min(if min_work > 0.0 { (total / min_work) as usize } else { n }).max(1);
-    // Cut where the running sum passes each k/n of the total.
+    // The last frame's bands of this picture size: each one's time per unit of estimate.
+    let last = &r.bands[..r.bands_drawn.min(r.bands.len())];
+    if last.len() > 1 && last.iter().all(|b| (b.frags.width, b.frags.height) == (w, h) && b.secs > 0.0) {
+        for b in last {
+            let rows = b.frags.y0 / TILE..b.frags.y1.div_ceil(TILE);
+            let estimate: f64 = work[rows.clone()].iter().sum();
+            if estimate > 0.0 {
+                work[rows].iter_mut().for_each(|wk| *wk *= b.secs / estimate);
+            }
+        }
+    }
+    let total: f64 = work.iter().sum();
+    // Cut at the tile row boundary nearest each k/n of the running sum.
     let mut rows = Vec::with_capacity(n);
     let (mut start, mut sum) = (0, 0.0);
     for (ty, wk) in work.iter().enumerate() {
-        sum += wk;
-        if rows.len() + 1 < n && sum >= total * (rows.len() + 1) as f64 / n as f64 && ty + 1 < tile_rows {
-            rows.push((start, (ty + 1) * TILE));
-            start = (ty + 1) * TILE;
+        let target = total * (rows.len() + 1) as f64 / n as f64;
+        if rows.len() + 1 < n && sum + wk >= target {
+            // Before this row, or after it (if that is nearer and leaves rows to the rest).
+            let cut = if target - sum <= sum + wk - target || ty + 1 == tile_rows { ty } else { ty + 1 };
+            if cut * TILE > start {
+                rows.push((start, cut * TILE));
+                start = cut * TILE;
+            }
         }
+        sum += wk;
     }
     rows.push((start, h));
     rows

@@ -124,8 +124,9 @@ enum Item {
 /// (`Renderer::with_threads`), with the same bytes as on one.
 #[derive(Default)]
 pub struct Renderer {
-    /// The buffers of the bands drawn last (one per band).
+    /// The buffers of the bands (those drawn last first, `bands_drawn` of them).
     bands: Vec<Band>,
+    bands_drawn: usize,
     /// Threads a picture may be drawn on (0, the default, as 1).
     threads: usize,
     /// Keep every tile's depth bound at +∞ (tests: nothing is skipped).
@@ -366,7 +367,7 @@ impl Renderer {
         // covered pixels of every item before any anti-aliased edge, so that hidden edges
         // fail the depth test before their coverage is computed (the image does not depend on
         // the order).
-        let Band { frags, sphere_scratch, candidates, poly } = band;
+        let Band { frags, sphere_scratch, candidates, poly, .. } = band;
         candidates.clear();
         let simd = self.simd;
         for (slot, img) in self.images.iter().enumerate() {
