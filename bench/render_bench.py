@@ -1,8 +1,10 @@
 """Drawing the posed default body's spheres as anti-aliased, depth-ordered disks: spherebody
 against skia-python, aggdraw and moderngl (llvmpipe, Mesa's CPU OpenGL) on the same spheres,
-camera and image sizes, on one core (the issue's benchmark) and on two (spherebody's picture
-in bands on two threads, llvmpipe on two threads, its default here and how the GUIDE measured
-it; skia and aggdraw draw a canvas on one thread); then 100 bodies at 1080p and PNG encoding.
+camera and image sizes, on one core (the issue's benchmark; llvmpipe rasterizing on the
+calling thread, LP_NUM_THREADS=0, its fastest on one core: one rasterizer thread of its own
+is slower) and on two (spherebody's picture in bands on two threads, llvmpipe on two threads,
+its default here and how the GUIDE's figures were measured; skia and aggdraw draw a canvas on
+one thread); then 100 bodies at 1080p and PNG encoding.
 
 Peers have no depth buffer for disks, so they get the spheres sorted back to front (the
 painter's algorithm) and a depth-cued grey per disk; moderngl draws instanced impostor quads
@@ -159,7 +161,8 @@ def bench_moderngl(uv, r, grey, depth, w, h):
 
 def display(cores: int, args: argparse.Namespace) -> None:
     """The table of one core count; llvmpipe reads its thread count (LP_NUM_THREADS, set by
-    `main`) when moderngl makes its context."""
+    `main`: 0 for one core, the rasterizing done on the calling thread) when moderngl makes
+    its context."""
     print(f"310 anti-aliased, depth-ordered spheres of the posed default body; median ms per frame ({cores} core{'s' if cores > 1 else ''})")
     print(f"{'image':>10} {'method':<36} {'ms':>8} {'vs spherebody':>14}")
     for w, h in SIZES:
@@ -175,7 +178,7 @@ def display(cores: int, args: argparse.Namespace) -> None:
                 rows.append((f"{name}: not installed ({e.name})", float("nan")))
         try:
             draw, gl = bench_moderngl(uv, r, grey, depth, w, h)
-            rows.append((f"moderngl on {gl.split(' (')[0]}, {os.environ['LP_NUM_THREADS']} thr.", median_ms(draw, args.repeats, args.seconds)))
+            rows.append((f"moderngl on {gl.split(' (')[0]}, {cores} core{'s' if cores > 1 else ''}", median_ms(draw, args.repeats, args.seconds)))
         except Exception as e:  # no GL on this machine: say so rather than fail
             rows.append((f"moderngl: unavailable ({type(e).__name__})", float("nan")))
         for name, ms in rows:
@@ -193,10 +196,10 @@ def main() -> None:
     ap.add_argument("--cores", type=int, help="only the display table on this many cores")
     args = ap.parse_args()
     if args.cores:
-        os.environ["LP_NUM_THREADS"] = str(args.cores)
+        os.environ["LP_NUM_THREADS"] = str(args.cores if args.cores > 1 else 0)
         display(args.cores, args)
         return
-    os.environ["LP_NUM_THREADS"] = "1"
+    os.environ["LP_NUM_THREADS"] = "0"
     display(1, args)
     # Two cores in a process of its own: llvmpipe's thread count is fixed when Mesa loads.
     sys.stdout.flush()
