@@ -64,7 +64,9 @@ fn helper_loop(slot: &Slot) {
         while slot.state.load(Ordering::Acquire) != POSTED {
             turns = turns.wrapping_add(1);
             if turns.is_multiple_of(256) && start.elapsed() > SPIN {
-                std::thread::park_timeout(Duration::from_millis(50));
+                // Woken by the caller's unpark after POSTED (a token that an unpark before
+                // this park leaves, so no wake-up is lost), or spuriously: checked again.
+                std::thread::park();
             } else {
                 std::hint::spin_loop();
             }

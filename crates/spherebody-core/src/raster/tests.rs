@@ -101,6 +101,20 @@ fn bands_on_threads_draw_the_same_bytes() {
 }
 
 #[test]
+fn a_parked_helper_wakes_for_the_next_picture() {
+    // Between pictures more than the spin apart, the helpers park; the next picture wakes them.
+    let spheres = two_bodies();
+    let scene = Scene { spheres: &spheres, ..Scene::default() };
+    let cam = &cameras()[0];
+    let want = draw(&mut Renderer::new(), cam, &scene, Mode::Antialiased);
+    let mut r = Renderer::in_bands(3, 3);
+    for _ in 0..3 {
+        assert_eq!(differing(&draw(&mut r, cam, &scene, Mode::Antialiased), &want), 0);
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+}
+
+#[test]
 fn a_reused_renderer_draws_each_frame_afresh() {
     // The frame before touches tiles (spheres and polygons) that the next one does not: only
     // the tiles drawn into are cleared, so any left stale would show. A banded renderer's
