@@ -115,8 +115,15 @@ impl Crew {
         impl Drop for Wait<'_> {
             fn drop(&mut self) {
                 for h in self.0 {
+                    let mut turns = 0u32;
                     while h.slot.state.load(Ordering::Acquire) != DONE {
-                        std::hint::spin_loop();
+                        // A helper the system has descheduled: let it have the core now and then.
+                        turns = turns.wrapping_add(1);
+                        if turns.is_multiple_of(4096) {
+                            std::thread::yield_now();
+                        } else {
+                            std::hint::spin_loop();
+                        }
                     }
                     h.slot.state.store(IDLE, Ordering::Relaxed);
                 }
