@@ -58,8 +58,9 @@ pub(super) fn draw(r: &mut Renderer, cam: &Camera, mode: Mode, style: &Style, ou
         band.frags.reset(cam.width, cam.height, rows);
     }
     let this = &*r;
+    let colours = super::resolve::colours(this, cam, mode, style);
     if let [band] = bands_used {
-        this.draw_band(band, cam, mode, style, out);
+        this.draw_band(band, &colours, cam, mode, style, out);
     } else {
         // Each band's rows of the picture, as slices of their own.
         let mut jobs = Vec::with_capacity(bands_used.len());
@@ -74,7 +75,7 @@ pub(super) fn draw(r: &mut Renderer, cam: &Camera, mode: Mode, style: &Style, ou
         let job = |k: usize| {
             if let Some((band, out)) = jobs[k].lock().ok().and_then(|mut j| j.take()) {
                 let start = Instant::now();
-                this.draw_band(band, cam, mode, style, out);
+                this.draw_band(band, &colours, cam, mode, style, out);
                 band.secs = start.elapsed().as_secs_f64();
             }
         };

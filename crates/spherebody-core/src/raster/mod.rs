@@ -343,21 +343,22 @@ impl Renderer {
         Ok(())
     }
 
-    /// The solid modes' work on one band (its rows of the picture into `out`).
-    fn draw_band(&self, band: &mut Band, cam: &Camera, mode: Mode, style: &Style, out: &mut [u8]) {
+    /// The solid modes' work on one band (its rows of the picture into `out`), with the
+    /// frame's colours.
+    fn draw_band(&self, band: &mut Band, colours: &resolve::Colours, cam: &Camera, mode: Mode, style: &Style, out: &mut [u8]) {
         #[cfg(target_arch = "x86_64")]
         if self.simd.avx2() {
             // SAFETY: the CPU has the features the function is compiled for (`Simd::detect`).
-            unsafe { self.draw_solid_avx2(band, cam, mode, style, out) };
+            unsafe { self.draw_solid_avx2(band, colours, cam, mode, style, out) };
             return;
         }
-        self.draw_solid(band, cam, mode, style, out);
+        self.draw_solid(band, colours, cam, mode, style, out);
     }
 
     /// The solid modes' work, compiled twice (portable, and AVX2 so the spans vectorise): the
     /// same IEEE operations in the same order, so both draw the same bytes.
     #[inline(always)]
-    fn draw_solid(&self, band: &mut Band, cam: &Camera, mode: Mode, style: &Style, out: &mut [u8]) {
+    fn draw_solid(&self, band: &mut Band, colours: &resolve::Colours, cam: &Camera, mode: Mode, style: &Style, out: &mut [u8]) {
         let fill = match mode {
             Mode::Disks => Fill::Constant,
             Mode::ExactDisks => Fill::Exact,
@@ -386,13 +387,13 @@ impl Renderer {
                 edges::draw(frags, img, slot as u32, simd, candidates, slot);
             }
         }
-        resolve::resolve(self, frags, cam, mode, style, out);
+        resolve::resolve(self, colours, frags, cam, style, out);
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    unsafe fn draw_solid_avx2(&self, band: &mut Band, cam: &Camera, mode: Mode, style: &Style, out: &mut [u8]) {
-        self.draw_solid(band, cam, mode, style, out)
+    unsafe fn draw_solid_avx2(&self, band: &mut Band, colours: &resolve::Colours, cam: &Camera, mode: Mode, style: &Style, out: &mut [u8]) {
+        self.draw_solid(band, colours, cam, mode, style, out)
     }
 
     fn draw_lines(&mut self, cam: &Camera, scene: &Scene, mode: Mode, style: &Style) {

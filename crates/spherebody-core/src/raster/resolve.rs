@@ -9,10 +9,15 @@ use super::colour_lanes::{edge_pixels, plain_pixels, row_lanes, shaded_pixels, P
 use super::{Item, Mode, Renderer, Style};
 use glam::DVec3;
 
-/// The colours of band `f`'s rows, into `out` (those rows of the picture).
-#[inline(always)]
-pub(super) fn resolve(r: &Renderer, f: &Fragments, cam: &Camera, mode: Mode, style: &Style, out: &mut [u8]) {
-    let w = cam.width;
+/// What colours a frame's pixels, the same for all its bands: the palette and, in the shaded
+/// mode, the Lambert tables (built once a frame, before the bands are drawn).
+pub(super) struct Colours<'a> {
+    palette: Palette<'a>,
+    shading: Option<Shading>,
+}
+
+/// The frame's `Colours`.
+pub(super) fn colours<'a>(r: &'a Renderer, cam: &Camera, mode: Mode, style: &Style) -> Colours<'a> {
     let (zn, zf) = r.depth_range;
     let (near, far) = (style.near_far[0] as f32, style.near_far[1] as f32);
     let inv_span = 1.0 / if zf > zn { (zf - zn) as f32 } else { 1.0 };
@@ -22,7 +27,14 @@ pub(super) fn resolve(r: &Renderer, f: &Fragments, cam: &Camera, mode: Mode, sty
     let grey = red.iter().zip(&green).zip(&blue).all(|((r, g), b)| r.to_bits() == g.to_bits() && g.to_bits() == b.to_bits());
     let palette = Palette { red, green, blue, part: &r.part_of_rank, one_colour, grey, z_near: zn as f32, inv_span, near, far };
     let light = DVec3::new(-0.4, -0.6, -1.0).normalize();
-    let shading = (mode == Mode::Shaded).then(|| shading(r, cam, light));
+    Colours { palette, shading: (mode == Mode::Shaded).then(|| shading(r, cam, light)) }
+}
+
+/// The colours of band `f`'s rows, into `out` (those rows of the picture).
+#[inline(always)]
+pub(super) fn resolve(r: &Renderer, colours: &Colours, f: &Fragments, cam: &Camera, style: &Style, out: &mut [u8]) {
+    let w = cam.width;
+    let Colours { palette, shading } = colours;
     let shade = |k: u64, px: usize, py: usize| -> [f32; 3] {
         let rank = key_rank(k) as usize;
         let g = palette.cue(key_depth(k));
@@ -134,10 +146,10 @@ pub(super) fn resolve(r: &Renderer, f: &Fragments, cam: &Camera, mode: Mode, sty
                 }
                 let depth = &f.chunks[i / TILE].depth;
                 let mut rest = !plain_lanes & ((1 << TILE) - 1);
-                match &shading {
-                    None if rest == 0 => plain_pixels(simd, &palette, depth, ranks, row),
-                    Some(sh) if rest == 0 => shaded_pixels(simd, &palette, sh, depth, ranks, px, py, row),
-                    _ => rest = edge_pixels(simd, &palette, shading.as_ref(), depth, ranks, slots, &f.partials, bg, bg_px, (px, py), row),
+                match shading {
+                    None if rest == 0 => plain_pixels(simd, palette, depth, ranks, row),
+                    Some(sh) if rest == 0 => shaded_pixels(simd, palette, sh, depth, ranks, px, py, row),
+                    _ => rest = edge_pixels(simd, palette, shading.as_ref(), depth, ranks, slots, &f.partials, bg, bg_px, (px, py), row),
                 }
                 while rest != 0 {
                     let l = rest.trailing_zeros() as usize;
