@@ -154,11 +154,17 @@ impl Fragments {
         (ty - self.y0 / TILE) * self.tiles_x + tx
     }
 
+    /// Pixel rows [y0, y1) of the picture clipped to the band's (empty when y0 ≥ y1 after).
+    #[inline(always)]
+    pub fn band_rows(&self, y0: usize, y1: usize) -> (usize, usize) {
+        (y0.max(self.y0), y1.min(self.y1))
+    }
+
     /// The pixel box of a sphere's image in the band (its rows clipped to the band's).
     #[inline(always)]
     pub fn pixel_box(&self, img: &super::ellipse::SphereImage) -> Option<(usize, usize, usize, usize)> {
         let (x0, x1, y0, y1) = img.pixel_box(self.width, self.height)?;
-        let (y0, y1) = (y0.max(self.y0), y1.min(self.y1));
+        let (y0, y1) = self.band_rows(y0, y1);
         (y0 < y1).then_some((x0, x1, y0, y1))
     }
 

@@ -149,8 +149,7 @@ pub(crate) fn draw(buf: &mut Fragments, cam: &Camera, poly: &ProjectedPolygon, r
         yhi = yhi.max(p.y);
     }
     // The rows it reaches in the band.
-    let y0 = (ylo.floor().clamp(0.0, h as f64) as usize).max(buf.y0);
-    let y1 = (((yhi.floor() + 1.0).clamp(0.0, h as f64)) as usize).min(buf.y1);
+    let (y0, y1) = buf.band_rows(ylo.floor().clamp(0.0, h as f64) as usize, (yhi.floor() + 1.0).clamp(0.0, h as f64) as usize);
     let flat = constant.then(|| poly.camera_points.iter().map(|p| p.z).fold(f64::INFINITY, f64::min) as f32);
     let n = pts.len();
     // The tiles marked so far in the current tile row (a row marks only tiles beyond them).
