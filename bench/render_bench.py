@@ -159,18 +159,23 @@ def bench_moderngl(uv, r, grey, depth, w, h):
     return draw, renderer
 
 
+def count(n: int, word: str) -> str:
+    """'1 core', '2 cores'."""
+    return f"{n} {word}{'s' if n != 1 else ''}"
+
+
 def display(cores: int, args: argparse.Namespace) -> None:
     """The table of one core count; llvmpipe reads its thread count (LP_NUM_THREADS, set by
     `main`: 0 for one core, the rasterizing done on the calling thread) when moderngl makes
     its context."""
-    print(f"310 anti-aliased, depth-ordered spheres of the posed default body; median ms per frame ({cores} core{'s' if cores > 1 else ''})")
+    print(f"310 anti-aliased, depth-ordered spheres of the posed default body; median ms per frame ({count(cores, 'core')})")
     print(f"{'image':>10} {'method':<36} {'ms':>8} {'vs spherebody':>14}")
     for w, h in SIZES:
         states, spheres, cam, extent = scene(1, w, h)
         uv, r, grey, depth = projected(spheres, cam, extent)
         renderer, out = sb.Renderer(threads=cores), np.zeros((h, w, 4), np.uint8)
         ours = median_ms(lambda: renderer.render(states[0], cam, mode="antialiased", out=out), args.repeats, args.seconds)
-        rows = [(f"spherebody ({cores} thread{'s' if cores > 1 else ''}, exact)", ours)]
+        rows = [(f"spherebody ({count(cores, 'thread')}, exact)", ours)]
         for name, make in (("skia-python (painter's order)", bench_skia), ("aggdraw (painter's order)", bench_aggdraw)):
             try:
                 rows.append((name, median_ms(make(uv, r, grey, w, h), args.repeats, args.seconds)))
@@ -178,7 +183,7 @@ def display(cores: int, args: argparse.Namespace) -> None:
                 rows.append((f"{name}: not installed ({e.name})", float("nan")))
         try:
             draw, gl = bench_moderngl(uv, r, grey, depth, w, h)
-            rows.append((f"moderngl on {gl.split(' (')[0]}, {cores} core{'s' if cores > 1 else ''}", median_ms(draw, args.repeats, args.seconds)))
+            rows.append((f"moderngl on {gl.split(' (')[0]}, {count(cores, 'core')}", median_ms(draw, args.repeats, args.seconds)))
         except Exception as e:  # no GL on this machine: say so rather than fail
             rows.append((f"moderngl: unavailable ({type(e).__name__})", float("nan")))
         for name, ms in rows:
@@ -211,7 +216,7 @@ def main() -> None:
     for cores in (1, 2):
         renderer = sb.Renderer(threads=cores)
         ms = median_ms(lambda: renderer.render(states, cam, mode="antialiased", out=out), max(5, args.repeats // 5))
-        print(f"100 bodies ({len(spheres)} spheres) at 1920x1080, antialiased, {cores} thread{'s' if cores > 1 else ''}: {ms:.2f} ms per frame")
+        print(f"100 bodies ({len(spheres)} spheres) at 1920x1080, antialiased, {count(cores, 'thread')}: {ms:.2f} ms per frame")
     print("\nPNG encoding of the 1920x1080 picture (median ms)")
     enc = median_ms(lambda: sb.write_png(out), 10)
     print(f"  spherebody.write_png (fdeflate fast): {enc:8.2f}")
