@@ -168,16 +168,6 @@ impl Fragments {
         (y0 < y1).then_some((x0, x1, y0, y1))
     }
 
-    #[inline(always)]
-    pub fn depth(&self, i: usize) -> f32 {
-        self.chunks[i / TILE].depth[i % TILE]
-    }
-
-    #[inline(always)]
-    pub fn rank(&self, i: usize) -> u32 {
-        self.chunks[i / TILE].rank[i % TILE]
-    }
-
     /// Marks tile `t` as drawn into, clearing it the first time: every write to a tile's
     /// fragments comes after this.
     #[inline(always)]

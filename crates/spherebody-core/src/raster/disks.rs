@@ -62,7 +62,6 @@ pub(crate) fn draw_covered(
         },
     };
     let (aa, rp2) = (fill == Fill::Antialiased, (rp * rp) as f32);
-    let mut zs = [[0.0f32; TILE]; TILE];
     let columns = (x0 / TILE, (x1 - 1) / TILE + 1);
     for ty in y0 / TILE..=(y1 - 1) / TILE {
         let v0 = (coord(ty * TILE) + 0.5 - cy) as f32;
@@ -86,10 +85,8 @@ pub(crate) fn draw_covered(
                 let chunks = (&mut buf.chunks[first..first + TILE])
                     .try_into()
                     .expect("a tile's rows");
-                let (bound, front) = disk_tile(simd, chunks, &tile, rank, &mut zs);
-                if front != 0 {
-                    edges.push_tile(simd, t0, ty * TILE, front, &zs);
-                }
+                let (bound, front) = disk_tile(simd, chunks, &tile, rank, edges.block());
+                edges.keep(t, t0, ty * TILE, front);
                 buf.set_tile_max(t, bound);
             },
         );

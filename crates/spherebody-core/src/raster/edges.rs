@@ -4,29 +4,33 @@
 //! covered area (a circle's from the primitive's tables over its box, an ellipse's from the
 //! unit-disk frame). So a hidden edge costs one comparison, never an area.
 
-use super::buffer::{key, wins, Fragments};
+use super::buffer::{key, Fragments, TILE};
 use super::coverage::CircleCoverage;
 use super::ellipse::SphereImage;
-use super::lanes::Simd;
+use super::lanes::{tile_in_front, Simd};
 use super::spheres::ellipse_pixel_area;
 
-/// Edge pixels in front at pass 1: their columns, rows and depths, sphere after sphere in the
-/// drawing order, and where each sphere's candidates begin (they end where the next
-/// sphere's begin).
+/// Edge pixels in front at pass 1, tile by tile: per tile test that found some, the tile's
+/// index in the band, its first pixel, the pixels' bits (row r of the tile in byte r) and the
+/// sphere's depths over the tile; sphere after sphere in the drawing order, with where each
+/// sphere's tiles begin (they end where the next sphere's begin). A tile test writes its
+/// depths straight into the next free block and keeps it, without a branch, when it found
+/// any (packing the pixels one by one cost a loop with an unpredictable length per tile).
 #[derive(Default)]
 pub(crate) struct Candidates {
-    xs: Vec<u32>,
-    ys: Vec<u32>,
-    zs: Vec<f32>,
+    /// How many tiles are kept (the vectors may hold more: blocks written and not kept).
+    n: usize,
+    tiles: Vec<u32>,
+    origins: Vec<(u32, u32)>,
+    bits: Vec<u64>,
+    zs: Vec<[[f32; TILE]; TILE]>,
     starts: Vec<u32>,
     cov: CircleCoverage,
 }
 
 impl Candidates {
     pub fn clear(&mut self) {
-        self.xs.clear();
-        self.ys.clear();
-        self.zs.clear();
+        self.n = 0;
         self.starts.clear();
     }
 
@@ -34,146 +38,69 @@ impl Candidates {
     #[inline(always)]
     pub fn begin(&mut self, slot: usize) {
         debug_assert_eq!(slot, self.starts.len());
-        self.starts.push(self.xs.len() as u32);
+        self.starts.push(self.n as u32);
     }
 
-    /// One candidate of the sphere begun last.
+    /// The depths block of the next tile (its rows with candidates are to be written).
     #[inline(always)]
-    fn push(&mut self, x: usize, y: usize, z: f32) {
-        self.xs.push(x as u32);
-        self.ys.push(y as u32);
-        self.zs.push(z);
+    pub fn block(&mut self) -> &mut [[f32; TILE]; TILE] {
+        if self.zs.len() <= self.n {
+            let m = (2 * self.n).max(64);
+            self.tiles.resize(m, 0);
+            self.origins.resize(m, (0, 0));
+            self.bits.resize(m, 0);
+            self.zs.resize(m, [[0.0; TILE]; TILE]);
+        }
+        &mut self.zs[self.n]
     }
 
-    /// The candidates of one tile row of the sphere begun last: the lanes of `bits` from
-    /// column `x0` in row `y`, at depths `zs` (packed as `push_tile` packs a row).
+    /// The tile whose depths `block` gave: tile `t` of the band from pixel (x0, y0), its
+    /// candidates `bits` (kept only when there are some).
     #[inline(always)]
-    pub fn push_row(&mut self, simd: Simd, x0: usize, y: usize, bits: u8, zs: &[f32; 8]) {
-        #[cfg(target_arch = "x86_64")]
-        if simd.avx2() {
-            self.xs.reserve(8);
-            self.ys.reserve(8);
-            self.zs.reserve(8);
-            // SAFETY: AVX2 is present (`Simd::detect`); each vector has room for eight more
-            // (reserved just above), of which the first `bits.count_ones()` are written.
-            unsafe { avx2::push_row(&mut self.xs, &mut self.ys, &mut self.zs, x0 as u32, y as u32, bits, zs) };
-            return;
-        }
-        let _ = simd;
-        let mut bits = bits as u32;
-        while bits != 0 {
-            let l = bits.trailing_zeros() as usize;
-            bits &= bits - 1;
-            self.push(x0 + l, y, zs[l]);
-        }
+    pub fn keep(&mut self, t: usize, x0: usize, y0: usize, bits: u64) {
+        let n = self.n;
+        (self.tiles[n], self.origins[n], self.bits[n]) = (t as u32, (x0 as u32, y0 as u32), bits);
+        self.n += (bits != 0) as usize;
     }
 
-    /// The candidates of one tile of the sphere begun last: in row r (from row `y0`) the
-    /// lanes of byte r of `bits` from column `x0`, at depths `zs[r]`. Room for the whole
-    /// tile is made once; a row's lanes are then packed, in the AVX2 form, with one
-    /// permutation (no loop over the lanes, whose count the branch predictor cannot know),
-    /// and only the rows with candidates are visited (one loop turn each, not a branch per row).
-    #[inline(always)]
-    pub fn push_tile(&mut self, simd: Simd, x0: usize, y0: usize, bits: u64, zs: &[[f32; 8]; 8]) {
-        #[cfg(target_arch = "x86_64")]
-        if simd.avx2() {
-            self.xs.reserve(64);
-            self.ys.reserve(64);
-            self.zs.reserve(64);
-            let mut rows = bits;
-            while rows != 0 {
-                let r = rows.trailing_zeros() as usize / 8;
-                // SAFETY: AVX2 is present (`Simd::detect`); each vector has room for eight
-                // more (reserved above for the tile's 64 lanes), of which the first
-                // `count_ones` of the row's byte are written.
-                unsafe { avx2::push_row(&mut self.xs, &mut self.ys, &mut self.zs, x0 as u32, (y0 + r) as u32, (bits >> (8 * r)) as u8, &zs[r]) };
-                rows &= !(0xff << (8 * r));
-            }
-            return;
-        }
-        let _ = simd;
-        let mut bits = bits;
-        while bits != 0 {
-            let b = bits.trailing_zeros() as usize;
-            bits &= bits - 1;
-            self.push(x0 + b % 8, y0 + b / 8, zs[b / 8][b % 8]);
-        }
-    }
-
-    /// Sphere `slot`'s candidates.
+    /// Sphere `slot`'s tiles.
     fn range(&self, slot: usize) -> Option<std::ops::Range<usize>> {
         let a = *self.starts.get(slot)? as usize;
-        Some(a..self.starts.get(slot + 1).map_or(self.xs.len(), |&b| b as usize))
+        Some(a..self.starts.get(slot + 1).map_or(self.n, |&b| b as usize))
     }
 }
 
-/// For each set of lanes (bits), their indices in order, then zeros.
-const PACK: [[u8; 8]; 256] = {
-    let mut t = [[0u8; 8]; 256];
-    let mut m = 0;
-    while m < 256 {
-        let (mut l, mut n) = (0, 0);
-        while l < 8 {
-            if m & (1 << l) != 0 {
-                t[m][n] = l as u8;
-                n += 1;
-            }
-            l += 1;
-        }
-        m += 1;
-    }
-    t
-};
-
-#[cfg(target_arch = "x86_64")]
-mod avx2 {
-    use super::PACK;
-    use std::arch::x86_64::*;
-
-    /// The lanes of `bits` (column x0 + lane, row y, depth zs[lane]) appended in lane order.
-    /// The caller has made room for eight more in each vector.
-    #[inline]
-    #[target_feature(enable = "avx2")]
-    pub(super) unsafe fn push_row(xs: &mut Vec<u32>, ys: &mut Vec<u32>, zs: &mut Vec<f32>, x0: u32, y: u32, bits: u8, z: &[f32; 8]) {
-        let order = _mm256_cvtepu8_epi32(_mm_loadl_epi64(PACK[bits as usize].as_ptr() as *const __m128i));
-        let n = xs.len();
-        let columns = _mm256_add_epi32(_mm256_set1_epi32(x0 as i32), order);
-        _mm256_storeu_si256(xs.as_mut_ptr().add(n) as *mut __m256i, columns);
-        _mm256_storeu_si256(ys.as_mut_ptr().add(n) as *mut __m256i, _mm256_set1_epi32(y as i32));
-        _mm256_storeu_ps(zs.as_mut_ptr().add(n), _mm256_permutevar8x32_ps(_mm256_loadu_ps(z.as_ptr()), order));
-        let k = n + bits.count_ones() as usize;
-        xs.set_len(k);
-        ys.set_len(k);
-        zs.set_len(k);
-    }
-}
-
-/// The exact coverage of sphere `slot`'s candidates still in front.
+/// The exact coverage of sphere `slot`'s candidates still in front (a tile's tested at once).
 #[inline(always)]
 pub(crate) fn draw(buf: &mut Fragments, img: &SphereImage, rank: u32, simd: Simd, c: &mut Candidates, slot: usize) {
     let Some(range) = c.range(slot).filter(|r| !r.is_empty()) else { return };
     let Some(bx) = buf.pixel_box(img) else { return };
     let mut prepared = false;
     for k in range {
-        let (px, py, z) = (c.xs[k] as usize, c.ys[k] as usize, c.zs[k]);
-        let i = buf.at(px, py);
-        if !wins(z, rank, buf.depth(i), buf.rank(i)) {
-            continue;
-        }
-        let area = if img.is_orthographic() {
-            if !prepared {
-                c.cov.prepare(img.center.x, img.center.y, 1.0 / img.l[0], bx);
-                prepared = true;
+        let t = c.tiles[k] as usize;
+        let zs = &c.zs[k];
+        let chunks = buf.chunks[t * TILE..t * TILE + TILE].try_into().expect("a tile's rows");
+        let mut bits = c.bits[k] & tile_in_front(simd, chunks, zs, rank);
+        let (x0, y0) = (c.origins[k].0 as usize, c.origins[k].1 as usize);
+        while bits != 0 {
+            let b = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            let (px, py, z, i) = (x0 + b % TILE, y0 + b / TILE, zs[b / TILE][b % TILE], t * TILE * TILE + b);
+            let area = if img.is_orthographic() {
+                if !prepared {
+                    c.cov.prepare(img.center.x, img.center.y, 1.0 / img.l[0], bx);
+                    prepared = true;
+                }
+                c.cov.pixel(simd, px, py)
+            } else {
+                ellipse_pixel_area(img, px, py)
+            };
+            if area >= 1.0 {
+                buf.opaque(i, z, rank);
+            } else if area > 0.0 {
+                // In front (just tested; nothing else has been drawn there since).
+                buf.partial_in_front(i, key(z, rank), area as f32);
             }
-            c.cov.pixel(simd, px, py)
-        } else {
-            ellipse_pixel_area(img, px, py)
-        };
-        if area >= 1.0 {
-            buf.opaque(i, z, rank);
-        } else if area > 0.0 {
-            // In front (just tested; nothing else has been drawn there since).
-            buf.partial_in_front(i, key(z, rank), area as f32);
         }
     }
 }

@@ -6,7 +6,7 @@
 //! multiply–add), so both draw the same bytes; `Simd::detect` picks the AVX2 form where the
 //! CPU has it (the colour loops are in `colour_lanes`).
 
-use super::buffer::{coord, coord_f32, Chunk, TILE};
+use super::buffer::{coord, coord_f32, wins, Chunk, TILE};
 
 /// Which form of the loops runs.
 #[derive(Clone, Copy, Debug, Default)]
@@ -223,6 +223,25 @@ pub(crate) fn depth_test(simd: Simd, depth: &mut [f32; TILE], ranks: &mut [u32; 
     won
 }
 
+/// The pixels of a tile (`chunks`, one per row) where a sphere at depths `zs` is in front of
+/// the opaque fragment (nearer depth, then the lower rank), as bits (row r in byte r).
+#[inline(always)]
+pub(crate) fn tile_in_front(simd: Simd, chunks: &[Chunk; TILE], zs: &[[f32; TILE]; TILE], rank: u32) -> u64 {
+    #[cfg(target_arch = "x86_64")]
+    if simd.avx2 {
+        // SAFETY: the CPU has AVX2 (`Simd::detect`).
+        return unsafe { avx2::tile_in_front(chunks, zs, rank) };
+    }
+    let _ = simd;
+    let mut bits = 0u64;
+    for (r, (c, z)) in chunks.iter().zip(zs).enumerate() {
+        for l in 0..TILE {
+            bits |= (wins(z[l], rank, c.depth[l], c.rank[l]) as u64) << (TILE * r + l);
+        }
+    }
+    bits
+}
+
 /// The depth test of an orthographic sphere over one tile (`chunks`, one per row): covered
 /// pixels in front take the sphere. Returns the tile's largest opaque depth afterwards (its
 /// new bound, found while the rows are in registers; returned whether or not a pixel was
@@ -326,6 +345,22 @@ mod avx2 {
             _mm256_storeu_si256(ranks.as_mut_ptr() as *mut __m256i, _mm256_blendv_epi8(r, _mm256_set1_epi32(rank as i32), take));
         }
         _mm256_movemask_ps(_mm256_castsi256_ps(win)) as u32
+    }
+
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn tile_in_front(chunks: &[Chunk; 8], zs: &[[f32; 8]; 8], rank: u32) -> u64 {
+        // Unsigned rank < r: both with the sign bit flipped, then a signed comparison.
+        let flip = _mm256_set1_epi32(i32::MIN);
+        let mine = _mm256_set1_epi32((rank ^ 0x8000_0000) as i32);
+        let mut bits = 0u64;
+        for (r, (c, z)) in chunks.iter().zip(zs).enumerate() {
+            let (z, d) = (_mm256_loadu_ps(z.as_ptr()), _mm256_loadu_ps(c.depth.as_ptr()));
+            let lower = _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_xor_si256(_mm256_loadu_si256(c.rank.as_ptr() as *const __m256i), flip), mine));
+            let win = _mm256_or_ps(_mm256_cmp_ps::<_CMP_LT_OQ>(z, d), _mm256_and_ps(_mm256_cmp_ps::<_CMP_EQ_OQ>(z, d), lower));
+            bits |= (_mm256_movemask_ps(win) as u64) << (8 * r);
+        }
+        bits
     }
 
     #[inline]

@@ -141,7 +141,8 @@ pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fi
     // Inlined, so that the tile's loops are compiled into the caller's AVX2 build.
     walk(buf, img, fill, rows, y0, #[inline(always)] |buf, tx, ty| {
         let t0 = tx * TILE;
-        let mut wrote = false;
+        let (mut wrote, mut fronts) = (false, 0u64);
+        let block = edges.block();
         for py in (ty * TILE).max(y0)..(ty * TILE + TILE).min(y0 + rows.len()) {
             let sp = rows[py - y0];
             let clip = |a: usize, b: usize| lane_bits(a.clamp(t0, t0 + TILE) - t0, b.clamp(t0, t0 + TILE) - t0);
@@ -155,11 +156,10 @@ pub(crate) fn draw_covered(buf: &mut Fragments, img: &SphereImage, rank: u32, fi
             let chunk = &mut buf.chunks[c];
             let won = depth_test(simd, &mut chunk.depth, &mut chunk.rank, &zs, rank, covered | edge, covered);
             wrote |= won & covered != 0;
-            let front = won & edge;
-            if front != 0 {
-                edges.push_row(simd, t0, py, front as u8, &zs);
-            }
+            block[py % TILE] = zs;
+            fronts |= ((won & edge) as u64) << (TILE * (py % TILE));
         }
+        edges.keep(buf.tile(tx, ty), t0, ty * TILE, fronts);
         wrote
     });
 }
