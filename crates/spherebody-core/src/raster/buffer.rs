@@ -332,15 +332,15 @@ impl Fragments {
     }
 }
 
-/// The nearest partial fragments of one pixel, by key (laid out in C order: the eight-lane
-/// resolve gathers its fields by offset; the count last, so that an entry is 40 bytes, not
-/// 48 with padding after a leading count).
+/// The nearest partial fragments of one pixel, by key (laid out in C order, 40 bytes: the
+/// eight-lane resolve loads an entry's first 32, the count, the covers and the first two
+/// keys, and takes them apart by position).
 #[derive(Clone, Copy)]
 #[repr(C)]
 pub(crate) struct Partials {
-    pub keys: [u64; PARTIALS],
-    pub cover: [f32; PARTIALS],
     pub count: u32,
+    pub cover: [f32; PARTIALS],
+    pub keys: [u64; PARTIALS],
 }
 
 #[cfg(test)]

@@ -4,7 +4,7 @@
 //! one. Each has a portable form and an AVX2 form doing the same IEEE operations in the same
 //! order (no fused multiply–add), so both draw the same bytes (`lanes::Simd` picks the form).
 
-use super::buffer::{coord_f32, Partials, NO_RANK, TILE};
+use super::buffer::{coord_f32, Partials, NO_RANK, PARTIALS, TILE};
 use super::lanes::Simd;
 
 /// What colours pixels: per rank the colour's channels and the part (segment) of its item,
@@ -200,7 +200,7 @@ pub(crate) fn edge_pixels(
 
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{coord_f32, Palette, Partials, Shading};
+    use super::{coord_f32, Palette, Partials, Shading, PARTIALS};
     use std::arch::x86_64::*;
 
     #[inline]
@@ -344,15 +344,12 @@ mod avx2 {
         let s = _mm256_min_epu32(_mm256_loadu_si256(slots.as_ptr() as *const __m256i), _mm256_set1_epi32(pool.len() as i32));
         let none = _mm256_cmpeq_epi32(k, ones);
         let has = _mm256_xor_si256(_mm256_cmpeq_epi32(s, zero), ones);
-        // Byte offsets of the lanes' entries in the pool (slot − 1 entries in).
-        let entry = _mm256_sub_epi32(s, _mm256_set1_epi32(1));
-        let at = |field: usize| _mm256_add_epi32(_mm256_mullo_epi32(entry, _mm256_set1_epi32(std::mem::size_of::<Partials>() as i32)), _mm256_set1_epi32(field as i32));
-        let base = pool.as_ptr() as *const i32;
-        let gather = |field: usize| _mm256_mask_i32gather_epi32::<1>(zero, base, at(field), has);
-        let key0 = std::mem::offset_of!(Partials, keys);
-        let count = gather(std::mem::offset_of!(Partials, count));
-        let (rank_p, ordered_p) = (gather(key0), gather(key0 + 4));
-        let mut a = _mm256_castsi256_ps(gather(std::mem::offset_of!(Partials, cover)));
+        // Each lane's entry, its first eight fields (the count, the covers, the first two
+        // keys: `Partials`' layout) loaded whole and transposed into one vector per field (a
+        // gather per field cost more); a lane without one reads zeros, as a masked gather.
+        let f = entries(slots, pool);
+        let (count, rank_p, ordered_p) = (f[0], f[4], f[5]);
+        let mut a = _mm256_castsi256_ps(f[1]);
         let mut single = _mm256_and_si256(has, _mm256_cmpeq_epi32(count, _mm256_set1_epi32(1)));
         // In front of the opaque fragment: its key below the opaque one's (depth bits ordered
         // as `buffer::key`, then the rank; an empty pixel's +∞ and NO_RANK lose to any).
@@ -369,9 +366,8 @@ mod avx2 {
         let pair = _mm256_and_si256(has, _mm256_cmpeq_epi32(count, _mm256_set1_epi32(2)));
         let mut second = None;
         if _mm256_movemask_epi8(pair) != 0 {
-            let gather2 = |field: usize| _mm256_mask_i32gather_epi32::<1>(zero, base, at(field), pair);
-            let (rank_q, ordered_q) = (gather2(key0 + 8), gather2(key0 + 12));
-            let a_q = _mm256_castsi256_ps(gather2(std::mem::offset_of!(Partials, cover) + 4));
+            let (rank_q, ordered_q) = (_mm256_and_si256(pair, f[6]), _mm256_and_si256(pair, f[7]));
+            let a_q = _mm256_castsi256_ps(_mm256_and_si256(pair, f[2]));
             let part = |rank: __m256i| _mm256_i32gather_epi32::<4>(p.part.as_ptr() as *const i32, _mm256_min_epu32(rank, last));
             let q_in_front = _mm256_and_si256(pair, in_front(ordered_q, rank_q));
             let same = _mm256_cmpeq_epi32(part(rank_p), part(rank_q));
@@ -422,6 +418,38 @@ mod avx2 {
         let px = _mm256_blendv_epi8(px, _mm256_set1_epi32(i32::from_ne_bytes(bg_px)), empty);
         _mm256_storeu_si256(out.as_mut_ptr() as *mut __m256i, px);
         _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_andnot_si256(single, has))) as u32
+    }
+
+    /// Zeros where a lane has no entry (as many bytes as `entries` loads).
+    static NO_ENTRY: Partials = Partials { count: 0, cover: [0.0; 3], keys: [0; 3] };
+
+    /// The first eight 32-bit fields of the entries of slots `slots` (1-based; 0, or past the
+    /// pool, for none: zeros), field j of lane l in lane l of vector j.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    unsafe fn entries(slots: &[u32; 8], pool: &[Partials]) -> [__m256i; 8] {
+        const {
+            use std::mem::{offset_of, size_of};
+            assert!(offset_of!(Partials, count) == 0 && offset_of!(Partials, cover) == 4 && offset_of!(Partials, keys) == 16);
+            assert!(PARTIALS >= 2 && size_of::<Partials>() >= 32);
+        };
+        let row = |l: usize| {
+            let e = pool.get((slots[l] as usize).wrapping_sub(1)).unwrap_or(&NO_ENTRY);
+            _mm256_loadu_si256(e as *const Partials as *const __m256i)
+        };
+        let (r0, r1, r2, r3, r4, r5, r6, r7) = (row(0), row(1), row(2), row(3), row(4), row(5), row(6), row(7));
+        // The 8 × 8 transpose: pairs of lanes, then fours, then the halves.
+        let (t0, t1) = (_mm256_unpacklo_epi32(r0, r1), _mm256_unpackhi_epi32(r0, r1));
+        let (t2, t3) = (_mm256_unpacklo_epi32(r2, r3), _mm256_unpackhi_epi32(r2, r3));
+        let (t4, t5) = (_mm256_unpacklo_epi32(r4, r5), _mm256_unpackhi_epi32(r4, r5));
+        let (t6, t7) = (_mm256_unpacklo_epi32(r6, r7), _mm256_unpackhi_epi32(r6, r7));
+        let (u0, u1) = (_mm256_unpacklo_epi64(t0, t2), _mm256_unpackhi_epi64(t0, t2));
+        let (u2, u3) = (_mm256_unpacklo_epi64(t1, t3), _mm256_unpackhi_epi64(t1, t3));
+        let (u4, u5) = (_mm256_unpacklo_epi64(t4, t6), _mm256_unpackhi_epi64(t4, t6));
+        let (u6, u7) = (_mm256_unpacklo_epi64(t5, t7), _mm256_unpackhi_epi64(t5, t7));
+        let lo = |a, b| _mm256_permute2x128_si256::<0x20>(a, b);
+        let hi = |a, b| _mm256_permute2x128_si256::<0x31>(a, b);
+        [lo(u0, u4), lo(u1, u5), lo(u2, u6), lo(u3, u7), hi(u0, u4), hi(u1, u5), hi(u2, u6), hi(u3, u7)]
     }
 
     #[inline]
