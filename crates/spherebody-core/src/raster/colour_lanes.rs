@@ -421,10 +421,11 @@ mod avx2 {
     }
 
     /// Zeros where a lane has no entry (as many bytes as `entries` loads).
-    static NO_ENTRY: Partials = Partials { count: 0, cover: [0.0; 3], keys: [0; 3] };
+    static NO_ENTRY: Partials = Partials { count: 0, cover: [0.0; PARTIALS], keys: [0; PARTIALS] };
 
-    /// The first eight 32-bit fields of the entries of slots `slots` (1-based; 0, or past the
-    /// pool, for none: zeros), field j of lane l in lane l of vector j.
+    /// The first eight 32-bit fields of the entries of slots `slots` (1-based, 0 for none:
+    /// zeros; clamped to the pool, as `edge_pixels` clamps them for its lanes' `has`), field
+    /// j of lane l in lane l of vector j.
     #[inline]
     #[target_feature(enable = "avx2")]
     unsafe fn entries(slots: &[u32; 8], pool: &[Partials]) -> [__m256i; 8] {
@@ -434,7 +435,7 @@ mod avx2 {
             assert!(PARTIALS >= 2 && size_of::<Partials>() >= 32);
         };
         let row = |l: usize| {
-            let e = pool.get((slots[l] as usize).wrapping_sub(1)).unwrap_or(&NO_ENTRY);
+            let e = pool.get((slots[l] as usize).min(pool.len()).wrapping_sub(1)).unwrap_or(&NO_ENTRY);
             _mm256_loadu_si256(e as *const Partials as *const __m256i)
         };
         let (r0, r1, r2, r3, r4, r5, r6, r7) = (row(0), row(1), row(2), row(3), row(4), row(5), row(6), row(7));
