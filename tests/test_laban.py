@@ -6,6 +6,7 @@ from __future__ import annotations
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 import spherebody as sb
@@ -90,3 +91,27 @@ def test_outputs_are_atomic_and_never_an_input(tmp_path):
     assert sb.Score.load(CLAP).save(tmp_path / "out.laban") == []
     assert (tmp_path / "out.laban").read_text() == CLAP.read_text()
     assert not list(tmp_path.glob(".*tmp*"))
+
+
+def test_a_score_performed_reaches_its_directions_inside_the_stops_and_out_of_itself():
+    body = sb.Body.default()
+    for path in (CLAP, C / "laban" / "microsoft" / "bad.json"):
+        p = sb.Score.load(path).perform(body, fps=30)
+        n = p["rotations_wxyz"].shape[0]
+        assert p["rotations_wxyz"].shape == (n, len(body.joint_names), 4)
+        assert p["translations"].shape == (n, len(body.joint_names), 3)
+        errors = np.array([c["error_deg"] for c in p["checks"]])
+        assert len(errors) == sum(1 for m in sb.Score.load(path).movements() if m["symbol"] == "direction")
+        assert np.median(errors) < 1.0
+        rows = sb.contacts_over_motion(body, p["rotations_wxyz"], translations=p["translations"], frame_time_s=p["frame_time_s"]).rows()
+        own = np.asarray(rows["sphere_b"]) >= 0
+        deep = (np.asarray(rows["kind"]) == "overlap") & own & (np.asarray(rows["distance_m"]) < -0.015)
+        assert not deep.any()
+    # the clap's forearms meet forward as notated
+    clap = sb.Score.load(CLAP).perform(body)
+    assert all(c["error_deg"] < 10 for c in clap["checks"] if c["part"] == "lower_arm")
+
+
+def test_a_bad_frame_rate_is_refused():
+    with pytest.raises(sb.ArgumentError, match="fps"):
+        sb.Score.load(CLAP).perform(sb.Body.default(), fps=0)

@@ -36,6 +36,9 @@ pub struct UntangleOptions {
     pub max_iterations: usize,
     /// How far inside the contact band a pair is taken (metres).
     pub margin_m: f64,
+    /// The weight of the joints' turns against the overlaps' depths (m² per rad²);
+    /// [`REGULARISE`] for captures.
+    pub regularise: f64,
 }
 
 /// What one frame needed.
@@ -62,7 +65,7 @@ pub fn limb_joints(model: &BodyModel) -> Vec<bool> {
 /// The weight of the joints' turns against the overlaps' depths (m² per rad²): a turn of
 /// 10° costs as much as an overlap of 2.5 mm left beyond its soft depth, so a deep overlap
 /// that only a big turn removes is removed, and a shallow one is not traded for a twist.
-const REGULARISE: f64 = 0.0002;
+pub const REGULARISE: f64 = 0.0002;
 
 struct Sides {
     /// Per joint, the segments it turns (the side away from the reference).
@@ -193,7 +196,7 @@ fn frame(model: &BodyModel, sides: &Sides, state: &mut State, pose: &mut Pose, o
         axis * angle
     };
     let cost = |pairs: &[Pair], state: &State, pose: &Pose| {
-        pairs.iter().map(|p| p.residual * p.residual).sum::<f64>() + REGULARISE * (0..model.n_joints()).filter(|&j| opts.movable[j]).map(|j| turned(state, pose, j).length_squared()).sum::<f64>()
+        pairs.iter().map(|p| p.residual * p.residual).sum::<f64>() + opts.regularise * (0..model.n_joints()).filter(|&j| opts.movable[j]).map(|j| turned(state, pose, j).length_squared()).sum::<f64>()
     };
     let mut current = cost(&pairs, state, pose);
     let mut damping = 1e-3;
@@ -241,12 +244,12 @@ fn frame(model: &BodyModel, sides: &Sides, state: &mut State, pose: &mut Pose, o
         // that makes things worse (which is then undone), lowered on one that helps.
         let trace: f64 = (0..m).map(|a| jtj[a * m + a]).sum::<f64>() / m as f64;
         for a in 0..m {
-            jtj[a * m + a] += damping * trace.max(1e-12) + REGULARISE;
+            jtj[a * m + a] += damping * trace.max(1e-12) + opts.regularise;
         }
         for (k, &j) in joints.iter().enumerate() {
             let t = turned(state, pose, j);
             for (a, v) in t.to_array().iter().enumerate() {
-                jtr[3 * k + a] += REGULARISE * v;
+                jtr[3 * k + a] += opts.regularise * v;
             }
         }
         let mut step: Vec<f64> = jtr.iter().map(|v| -v).collect();

@@ -30,7 +30,7 @@ fn crossed_thighs_and_an_arm_in_the_chest_come_apart() {
     set(&m, &mut q, "r_hip", DQuat::from_rotation_x(0.25));
     set(&m, &mut q, "r_shoulder", DQuat::from_rotation_y(-0.9) * DQuat::from_rotation_x(0.45));
     assert!(overlaps(&m, &q) > 0);
-    let opts = UntangleOptions { level: 0, movable: limb_joints(&m), max_iterations: 30, margin_m: 0.002 };
+    let opts = UntangleOptions { level: 0, movable: limb_joints(&m), max_iterations: 30, margin_m: 0.002, regularise: spherebody_core::untangle::REGULARISE };
     let mut out = q.clone();
     let rep = untangle(&m, &Pose::rest(&m), &mut out, &[], 1, &opts).unwrap();
     assert_eq!(overlaps(&m, &out), 0, "{rep:?}");
@@ -50,7 +50,7 @@ fn an_untangled_body_is_left_as_it_is() {
     let m = default_body(BodyOptions::default()).unwrap();
     let mut q = vec![DQuat::IDENTITY; m.n_joints()];
     set(&m, &mut q, "l_knee", DQuat::from_rotation_y(0.8));
-    let opts = UntangleOptions { level: 0, movable: limb_joints(&m), max_iterations: 30, margin_m: 0.002 };
+    let opts = UntangleOptions { level: 0, movable: limb_joints(&m), max_iterations: 30, margin_m: 0.002, regularise: spherebody_core::untangle::REGULARISE };
     let mut out = q.clone();
     let rep = untangle(&m, &Pose::rest(&m), &mut out, &[DVec3::ZERO; 20][..m.n_joints()], 1, &opts).unwrap();
     assert_eq!(out, q);

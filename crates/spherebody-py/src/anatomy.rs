@@ -168,7 +168,7 @@ pub fn untangle<'py>(
             m
         }
     };
-    let opts = UntangleOptions { level, movable, max_iterations, margin_m };
+    let opts = UntangleOptions { level, movable, max_iterations, margin_m, regularise: spherebody_core::untangle::REGULARISE };
     let mut q = q;
     let template = spherebody_core::Pose::rest(model);
     let reports = py.detach(|| untangle(model, &template, &mut q, &t, n, &opts)).py_err()?;

@@ -1,11 +1,14 @@
 //! `spherebody.Score`: a Labanotation score read from MAE XML or LabanotationSuite JSON,
 //! listed, and written in either format.
 
+use crate::body::PyBody;
+use crate::convert::array;
 use crate::errors::IntoPy;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use spherebody_core::error::Error;
 use spherebody_core::io::files::write_atomic;
+use spherebody_core::laban::perform::{perform, PerformOptions};
 use spherebody_core::laban::score::Symbol;
 use spherebody_core::laban::{self, Format, Score};
 use std::path::PathBuf;
@@ -142,6 +145,49 @@ impl PyScore {
                 Ok(d)
             })
             .collect()
+    }
+
+    /// The score performed by `body` (the paper's pipeline: primitive movement concepts,
+    /// a processor per limb and the head, and the monitor that schedules them, keeps the
+    /// joints in their ranges and the body out of itself). Returns a dict: rotations_wxyz
+    /// (N, J, 4) parent-relative, translations (N, J, 3), frame_time_s, checks (per
+    /// direction symbol: movement, part, side, time_s, frame, nominal, achieved (body-frame
+    /// unit vectors), error_deg), clamped_frames, untangled_frames, held_frames (parts held
+    /// back where they met), notes.
+    #[pyo3(signature = (body, *, fps = 30.0, untangle = true, level = "full"))]
+    fn perform<'py>(&self, py: Python<'py>, body: &PyBody, fps: f64, untangle: bool, level: &str) -> PyResult<Bound<'py, PyDict>> {
+        let opts = PerformOptions { fps, untangle, level: body.level(level)? };
+        let model = body.model.clone();
+        let p = py.detach(|| perform(&self.score, &model, &opts)).py_err()?;
+        let nj = model.n_joints();
+        let d = PyDict::new(py);
+        let q: Vec<f64> = p.rotations.iter().flat_map(|q| [q.w, q.x, q.y, q.z]).collect();
+        d.set_item("rotations_wxyz", array(py, q, &[p.n_frames, nj, 4])?)?;
+        let t: Vec<f64> = p.translations.iter().flat_map(|t| [t.x, t.y, t.z]).collect();
+        d.set_item("translations", array(py, t, &[p.n_frames, nj, 3])?)?;
+        d.set_item("frame_time_s", p.frame_time_s)?;
+        let checks = p
+            .checks
+            .iter()
+            .map(|c| {
+                let e = PyDict::new(py);
+                e.set_item("movement", c.movement)?;
+                e.set_item("part", c.piece.name())?;
+                e.set_item("side", c.side.map(|s| s.name()))?;
+                e.set_item("time_s", c.time_s)?;
+                e.set_item("frame", c.frame)?;
+                e.set_item("nominal", (c.nominal.x, c.nominal.y, c.nominal.z))?;
+                e.set_item("achieved", (c.achieved.x, c.achieved.y, c.achieved.z))?;
+                e.set_item("error_deg", c.error_deg)?;
+                Ok(e)
+            })
+            .collect::<PyResult<Vec<_>>>()?;
+        d.set_item("checks", checks)?;
+        d.set_item("clamped_frames", p.clamped_frames)?;
+        d.set_item("untangled_frames", p.untangled_frames)?;
+        d.set_item("held_frames", p.held_frames)?;
+        d.set_item("notes", p.notes)?;
+        Ok(d)
     }
 
     fn __repr__(&self) -> String {

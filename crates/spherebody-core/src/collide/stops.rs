@@ -171,10 +171,25 @@ pub fn check_stops(model: &BodyModel, rotations: &[DQuat]) -> Vec<StopViolation>
         match stop {
             Some(JointStop::Ranges { .. }) => {
                 let Some((b, by)) = ranges_at(model, j, &angles) else { continue };
+                let mut here = angles[j];
+                let mut b = b;
+                let mut moved = None;
+                if here[1] > b[1][1] {
+                    if let Some((e, d)) = plane_escape(model, j, &here, here[1] - b[1][1]) {
+                        let mut alt = angles.clone();
+                        alt[j] = e;
+                        if let Some((nb, _)) = ranges_at(model, j, &alt) {
+                            (here, b, moved) = (e, nb, Some(d));
+                            b[1][1] = b[1][1].max(here[1]);
+                        }
+                    }
+                }
                 for dof in 0..3 {
-                    let a = angles[j][dof];
+                    let a = here[dof];
                     let why = |k: usize| by[dof][k].map(|c| model.joint_couplings[j][c].why.clone());
-                    if a > b[dof][1] {
+                    if dof == 1 && moved.is_some_and(|d| d > 0.0) {
+                        out.push(StopViolation { joint: j, part: StopPart::Angle { dof, upper: true }, excess_rad: moved.unwrap_or(0.0), why: why(1) });
+                    } else if a > b[dof][1] {
                         out.push(StopViolation { joint: j, part: StopPart::Angle { dof, upper: true }, excess_rad: a - b[dof][1], why: why(1) });
                     } else if a < b[dof][0] {
                         out.push(StopViolation { joint: j, part: StopPart::Angle { dof, upper: false }, excess_rad: b[dof][0] - a, why: why(0) });
@@ -186,6 +201,42 @@ pub fn check_stops(model: &BodyModel, rotations: &[DQuat]) -> Vec<StopViolation>
         }
     }
     out
+}
+
+/// A globe joint (the shoulder) whose elevation limit depends on its own plane of
+/// elevation: near the poles (arm down or up) the plane means little, and an elevation past
+/// its plane's limit may be a small move on the sphere (|Δplane| · sin elevation) from a
+/// plane whose limit allows it — an arm a hair behind the vertical overhead is not 70° past
+/// its range. Returns the angles in that plane and the move, when the move is smaller than
+/// `excess`, the elevation's excess at its own plane. The axial rotation, which the globe
+/// reads as plane + third angle, is moved with the plane by (1 − cos elevation)·Δplane, so
+/// that near the top pole (where the invariant is the third angle minus the plane) the
+/// segment does not spin.
+fn plane_escape(model: &BodyModel, j: usize, angles: &[f64; 3], excess: f64) -> Option<([f64; 3], f64)> {
+    let a = model.joint_angles[j].as_ref()?;
+    if !a.globe() {
+        return None;
+    }
+    let Some(JointStop::Ranges { max_rad, .. }) = &model.joint_stop[j] else { return None };
+    let c = model.joint_couplings[j].iter().find(|c| c.upper && c.dof == 1 && c.joint == j && c.joint_dof == 0)?;
+    let (plane, elevation) = (angles[0], angles[1]);
+    let mut best: Option<(f64, f64, f64)> = None;
+    const STEPS: usize = 720;
+    for k in 0..STEPS {
+        let p = -std::f64::consts::PI + 2.0 * std::f64::consts::PI * k as f64 / STEPS as f64;
+        if c.limit(c.joint_sign * p).min(max_rad[1]) < elevation {
+            continue;
+        }
+        let dp = (p - plane + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI;
+        let d = dp.abs() * elevation.sin().abs();
+        if best.is_none_or(|(_, _, bd)| d < bd) {
+            best = Some((p, dp, d));
+        }
+    }
+    let (p, dp, d) = best.filter(|&(_, _, d)| d < excess)?;
+    let twist = angles[2] + (1.0 - elevation.cos()) * dp;
+    let twist = (twist + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI;
+    Some(([p, elevation, twist], d))
 }
 
 /// The rotations with every anatomical angle clamped into its range (couplings applied
@@ -207,6 +258,17 @@ pub fn clamp_joints(model: &BodyModel, rotations: &[DQuat], only: Option<&[bool]
             }
             let (Some(a), Some((b, _))) = (&model.joint_angles[j], ranges_at(model, j, &angles)) else { continue };
             let mut changed = false;
+            let mut b = b;
+            if angles[j][1] > b[1][1] {
+                if let Some((e, _)) = plane_escape(model, j, &angles[j], angles[j][1] - b[1][1]) {
+                    angles[j] = e;
+                    changed = true;
+                    if let Some((nb, _)) = ranges_at(model, j, &angles) {
+                        b = nb;
+                        b[1][1] = b[1][1].max(angles[j][1]);
+                    }
+                }
+            }
             for dof in 0..3 {
                 let v = angles[j][dof].clamp(b[dof][0], b[dof][1]);
                 changed |= v != angles[j][dof];

@@ -2,8 +2,11 @@
 //! two formats in use, MAE's XML and Microsoft's LabanotationSuite JSON, through one score
 //! model ([`score::Score`]).
 
+pub mod concepts;
 pub mod mae_xml;
 pub mod ms_json;
+pub mod perform;
+pub mod processors;
 pub mod score;
 
 pub use score::Score;

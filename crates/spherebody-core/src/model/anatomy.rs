@@ -147,7 +147,13 @@ impl JointAngles {
             // The branch whose middle angle reads positive in its named direction (the
             // mirrored side's sign is −1: its elevation is the raw angle's negative).
             if self.dofs[1].sign < 0.0 {
-                e = [wrap(e[0] + std::f64::consts::PI), -e[1], wrap(e[2] + std::f64::consts::PI)];
+                e = if e[1].sin() > 1e-9 {
+                    [wrap(e[0] + std::f64::consts::PI), -e[1], wrap(e[2] + std::f64::consts::PI)]
+                } else {
+                    // At a pole (the arm straight down or up) R_b(t₂) = R_b(−t₂): the plane
+                    // stays 0 rather than turning to the plane behind the body.
+                    [e[0], -e[1], e[2]]
+                };
             }
             [e[0], e[1], wrap(e[0] + e[2])]
         } else {
