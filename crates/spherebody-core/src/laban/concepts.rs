@@ -76,7 +76,7 @@ pub fn direction_vector(h: Horizontal, level: Level) -> glam::DVec3 {
     glam::DVec3::new(e.cos() * a.cos(), -e.cos() * a.sin(), e.sin())
 }
 
-fn piece_of(part: Part) -> Option<Piece> {
+pub fn piece_of(part: Part) -> Option<Piece> {
     Some(match part {
         Part::Limb(Limb::Arm) => Piece::Arm,
         Part::Limb(Limb::UpperArm) | Part::Extremity(Extremity::Elbow) => Piece::UpperArm,

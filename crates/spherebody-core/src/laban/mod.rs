@@ -4,10 +4,12 @@
 
 pub mod concepts;
 pub mod mae_xml;
+pub mod observe;
 pub mod ms_json;
 pub mod perform;
 pub mod processors;
 pub mod score;
+pub mod transcribe;
 
 pub use score::Score;
 

@@ -38,7 +38,7 @@ const PARTS: [(&str, i32); 5] = [
     ("left wrist", -LOWER_ARM_COLUMN),
 ];
 
-fn ms_columns() -> Vec<ColumnDef> {
+pub fn ms_columns() -> Vec<ColumnDef> {
     let limb = |index: i32, l: Limb| ColumnDef {
         index,
         part: BodyPart { part: Part::Limb(l), side: Some(if index > 0 { Side::Right } else { Side::Left }) },

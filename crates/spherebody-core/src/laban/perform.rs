@@ -21,7 +21,7 @@
 //!    between the part's direction and the symbol's nominal one.
 
 use super::concepts::{concepts, Concept, Piece};
-use super::processors::{Head, Limb};
+use super::observe::{Parts, Posed};
 use super::score::{Score, Side};
 use crate::collide::stops::clamp_batch;
 use crate::error::{Error, Result};
@@ -129,25 +129,6 @@ fn smooth(t: f64, t0: f64, t1: f64) -> f64 {
     s * s * (3.0 - 2.0 * s)
 }
 
-/// Per segment, its world rotation and origin, and per joint its world centre, for one
-/// frame of parent-relative rotations (the root's translation `t`).
-fn frames(model: &BodyModel, q: &[DQuat], root_t: DVec3) -> (Vec<DQuat>, Vec<DVec3>, Vec<DVec3>) {
-    let ns = model.segment_names.len();
-    let mut rot = vec![DQuat::IDENTITY; ns];
-    let mut org = vec![DVec3::ZERO; ns];
-    let mut centre = vec![DVec3::ZERO; model.n_joints()];
-    for &s in &model.canonical_order {
-        let Some(j) = model.parent_joint[s] else { continue };
-        let p = model.joint_parent[j];
-        let t = if j == 0 { root_t } else { DVec3::ZERO };
-        let c = org[p] + rot[p] * (model.joint_in_parent[j] + t);
-        rot[s] = rot[p] * q[j];
-        org[s] = c - rot[s] * model.joint_in_child[j];
-        centre[j] = c;
-    }
-    (rot, org, centre)
-}
-
 /// Tolerated overlap beyond the soft depth after untangling (metres).
 const TOLERANCE_M: f64 = 0.0;
 
@@ -225,17 +206,8 @@ pub fn perform(score: &Score, model: &BodyModel, opts: &PerformOptions) -> Resul
         return Err(Error::value("the body's first joint must be its root"));
     }
     let (cs, mut notes) = concepts(score);
-    let arms = [Limb::new(model, "l_shoulder", "l_elbow", "l_wrist")?, Limb::new(model, "r_shoulder", "r_elbow", "r_wrist")?];
-    let legs = [Limb::new(model, "l_hip", "l_knee", "l_ankle")?, Limb::new(model, "r_hip", "r_knee", "r_ankle")?];
-    let head = Head::new(model)?;
-    let limb_of = |piece: Piece, side: Option<Side>| -> Option<(usize, &Limb)> {
-        let s = usize::from(side == Some(Side::Right));
-        match piece {
-            Piece::Arm | Piece::UpperArm | Piece::LowerArm => Some((s, &arms[s])),
-            Piece::Leg | Piece::Thigh | Piece::LowerLeg => Some((2 + s, &legs[s])),
-            Piece::Head => None,
-        }
-    };
+    let parts = Parts::new(model)?;
+    let (arms, legs, head) = (&parts.arms, &parts.legs, &parts.head);
     // tracks: 0 l arm, 1 r arm, 2 l leg, 3 r leg, 4 head
     let mut tracks: Vec<Track> = arms.iter().chain(legs.iter()).map(|l| Track::new([l.base, l.hinge])).collect();
     tracks.push(Track::new([head.lower, head.upper]));
@@ -251,7 +223,7 @@ pub fn perform(score: &Score, model: &BodyModel, opts: &PerformOptions) -> Resul
                 tracks[4].push(t0, t1, [a, b]);
             }
             Concept::Point { piece, side, towards, t0, t1, .. } => {
-                let (k, _) = limb_of(piece, side).expect("a limb");
+                let (k, _) = parts.limb(piece, side).expect("a limb");
                 match groups.iter_mut().rev().find(|g| g.0 == k) {
                     Some(g) if (g.2 - t1).abs() < 1e-9 => {
                         g.1 = g.1.min(t0);
@@ -327,21 +299,8 @@ pub fn perform(score: &Score, model: &BodyModel, opts: &PerformOptions) -> Resul
     for c in &cs {
         let Concept::Point { piece, side, towards, t1, movement, .. } = *c else { continue };
         let i = ((t1 * opts.fps).round() as usize).min(n - 1);
-        let q = &rotations[i * nj..(i + 1) * nj];
-        let (rot, _, centre) = frames(model, q, DVec3::ZERO);
-        let body = q[0].inverse();
-        let achieved = match piece {
-            Piece::Head => body * (rot[model.joint_child[head.upper]] * DVec3::X),
-            _ => {
-                let (_, limb) = limb_of(piece, side).expect("a limb");
-                let (a, b) = match piece {
-                    Piece::Arm | Piece::Leg => (limb.base, limb.end),
-                    Piece::UpperArm | Piece::Thigh => (limb.base, limb.hinge),
-                    _ => (limb.hinge, limb.end),
-                };
-                body * (centre[b] - centre[a]).normalize_or_zero()
-            }
-        };
+        let posed = Posed::new(model, &rotations[i * nj..(i + 1) * nj], DVec3::ZERO);
+        let achieved = parts.direction(model, &posed, piece, side);
         checks.push(SymbolCheck {
             movement,
             piece,
