@@ -52,7 +52,7 @@ def test_the_command_lists_and_converts(tmp_path):
     r = subprocess.run([*CLI, str(WAVE)], capture_output=True, text=True)
     assert r.returncode == 0 and "right arm" in r.stdout and "forward middle" in r.stdout
     out = tmp_path / "wave.json"
-    r = subprocess.run([*CLI, str(WAVE), "-o", str(out)], capture_output=True, text=True)
+    r = subprocess.run([*CLI, str(WAVE), "--convert", str(out)], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     g = sb.Score.load(out)
     # a whole arm written as both of its segments, forward middle at the end
@@ -115,3 +115,48 @@ def test_a_score_performed_reaches_its_directions_inside_the_stops_and_out_of_it
 def test_a_bad_frame_rate_is_refused():
     with pytest.raises(sb.ArgumentError, match="fps"):
         sb.Score.load(CLAP).perform(sb.Body.default(), fps=0)
+
+
+def test_a_performance_transcribes_back_to_its_score():
+    body = sb.Body.default()
+    for path in (CLAP, WAVE, C / "laban" / "microsoft" / "hello.json"):
+        score = sb.Score.load(path)
+        take = sb.laban.perform(score, body)
+        back, angles = sb.laban.transcribe_take(take, like=score)
+        a = score.agreement(back)
+        assert (a["matched"], a["missing"], a["extra"]) == (a["symbols"], [], []), path.name
+        assert max(angles) < 22.5  # every symbol written is the part's nearest direction
+    # without a staff to follow, a LabanotationSuite gesture's keyframes
+    gesture, _ = sb.transcribe(body, take.rotations_wxyz, frame_time_s=take.frame_time_s)
+    assert {c["part"] for c in gesture.columns()} >= {"head", "upper_arm", "lower_arm"}
+
+
+def test_a_capture_is_transcribed_with_its_agreement_reported(tmp_path):
+    out = tmp_path / "ah.laban"
+    take = C / "bvh" / "mae_clap" / "ah_clap1.bvh"
+    r = subprocess.run([*CLI[:-1], "transcribe", str(take), "--like", str(CLAP), "-o", str(out), "--draw", str(tmp_path / "ah.svg")], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "agreement with clap.laban" in r.stdout
+    back = sb.Score.load(out)
+    forearms = [m for m in back.movements() if m["part"] == "lower_arm" and m["measure"] > 0]
+    # the performer's forearms move forward for the clap, within a beat of 1.58 s
+    assert any(m["horizontal"].startswith("forward") or m["horizontal"] == "forward" for m in forearms)
+    assert (tmp_path / "ah.svg").read_text().startswith("<svg")
+
+
+def test_the_score_is_drawn_as_a_staff():
+    svg = sb.Score.load(CLAP).svg()
+    assert svg.startswith("<svg") and svg.count('class="symbol"') == len(sb.Score.load(CLAP).movements())
+    assert "right lower arm" in svg and 'fill="black"' in svg  # the columns named, low symbols filled
+
+
+def test_the_command_performs_a_score_to_a_motion_and_refuses_what_it_cannot_write(tmp_path):
+    motion = tmp_path / "clap.json"
+    r = subprocess.run([*CLI, str(CLAP), "-o", str(motion)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    m = sb.Motion.load(sb.Body.default(), motion)
+    assert m.n_frames == 151 and m.frame_time_s == pytest.approx(1 / 30)
+    r = subprocess.run([*CLI, str(CLAP), "-o", str(tmp_path / "clap.gif")], capture_output=True, text=True)
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "clap.gif" in r.stderr
+    r = subprocess.run([*CLI[:-1], "transcribe", str(CLAP), "-o", str(tmp_path / "x.txt")], capture_output=True, text=True)
+    assert r.returncode == 2 and "score file" in r.stderr

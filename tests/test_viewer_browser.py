@@ -195,3 +195,30 @@ def test_screenshot_and_video_export_from_the_page(served):
         frame = next(f.decode(video=0))
     box = served.locator("#view canvas").bounding_box()
     assert (frame.width, frame.height) == (int(box["width"]) // 2 * 2, int(box["height"]) // 2 * 2)
+
+
+def test_a_performed_score_plays_beside_its_staff_with_a_playhead(browser, tmp_path):
+    import subprocess
+    import sys
+
+    score = corpus_dir() / "bvh" / "mae_clap" / "clap.laban"
+    out = tmp_path / "clap.html"
+    subprocess.run([sys.executable, "-m", "spherebody.cli", "laban", str(score), "-o", str(out)], check=True, capture_output=True)
+    page = open_page(browser, out.as_uri())
+    try:
+        assert page.locator("#score svg polygon.symbol").count() == len(sb.Score.load(score).movements())
+        svg = page.locator("#score svg")
+        origin, beat_px, beat_s = (float(svg.get_attribute(a)) for a in ("data-origin-y", "data-beat-px", "data-beat-s"))
+        # the clap (1.58 s) at 30 frames a second: the playhead at that beat on the staff
+        page.evaluate("window.spherebodyViewer.seek(47)")
+        y = page.evaluate("window.spherebodyViewer.playheadY()")
+        assert y == pytest.approx(origin - 47 / 30 / beat_s * beat_px, abs=0.1)
+        page.evaluate("window.spherebodyViewer.seek(0)")
+        assert page.evaluate("window.spherebodyViewer.playheadY()") == pytest.approx(origin, abs=0.1)
+        # the figure's view starts right of the staff, and shows the body
+        assert page.locator("#view").bounding_box()["x"] >= page.locator("#score").bounding_box()["width"] - 1
+        img, pts = body_pixels(page)
+        assert pts and np.mean([np.abs(img[y, x] - 0x11).sum() > 30 for x, y in pts]) > 0.9
+        assert page.errors == []
+    finally:
+        page.close()

@@ -12,7 +12,7 @@ The model (:class:`Body`) is static; a :class:`Pose` holds what changes per fram
 :class:`State` holds the computed transforms and world spheres in reused buffers.
 """
 
-from . import rotation
+from . import laban, rotation
 from ._core import (
     Animation,
     ArgumentError,
@@ -37,6 +37,7 @@ from ._core import (
     __version__,
     contacts,
     contacts_over_motion,
+    transcribe,
     display_name,
     Renderer,
     render,
@@ -76,6 +77,8 @@ __all__ = [
     "Pose",
     "PoseError",
     "Score",
+    "laban",
+    "transcribe",
     "Solid",
     "SphereFit",
     "fit_spheres",

@@ -14,6 +14,7 @@ import type { Api } from "./source";
 import { decode } from "./wire";
 import { Controls } from "./controls";
 import type { Look } from "./spheres";
+import { ScorePanel } from "./score_panel";
 
 const t0 = performance.now();
 const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
@@ -30,6 +31,7 @@ class App {
   renders = 0;
   firstFrameMs = -1;
   controls!: Controls;
+  score: ScorePanel | null = null;
 
   constructor(readonly api: Api | null) {}
 
@@ -43,6 +45,8 @@ class App {
     this.view.setData(this.data, keep);
     this.view.setLook(($("mode") as HTMLSelectElement).value as Look);
     $("title").textContent = this.data.header.title;
+    const svg = this.data.header.score_svg;
+    if (svg && !keep) this.score = new ScorePanel($("score"), svg);
     this.dirty = true;
     this.controls?.refresh();
   }
@@ -61,6 +65,7 @@ class App {
       this.shownFrame = f;
       this.dirty = false;
       this.controls.frameChanged(f);
+      this.score?.show(f * this.data.header.frame_time_s);
     }
     this.view.render();
     this.renders++;
@@ -124,6 +129,8 @@ async function start(): Promise<void> {
     reference: () => app.data.bodies[0].reference,
     picked: () => app.lastPick,
     frame: () => app.timeline.frame,
+    /** The score's playhead height in the staff's pixels (null without a score). */
+    playheadY: () => (app.score ? Number(document.getElementById("playhead")?.getAttribute("y1")) : null),
     nFrames: () => app.data.nFrames,
     playing: () => app.timeline.playing,
     firstFrameMs: () => app.firstFrameMs,

@@ -55,6 +55,7 @@ export interface Header {
   polygons: PolygonHeader[];
   contact_lines: string[];
   patch: PatchHeader | null;
+  score_svg: string | null;
   arrays: ArrayEntry[];
 }
 

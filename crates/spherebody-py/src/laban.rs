@@ -8,7 +8,13 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use spherebody_core::error::Error;
 use spherebody_core::io::files::write_atomic;
+use crate::anatomy::rotations_arg;
+use crate::convert::f64_data;
+use glam::DVec3;
+use numpy::{AllowTypeChange, PyArrayLikeDyn};
 use spherebody_core::laban::perform::{perform, PerformOptions};
+use spherebody_core::laban::staff_svg::staff_svg;
+use spherebody_core::laban::transcribe::{agreement, transcribe as transcribe_motion, TranscribeOptions};
 use spherebody_core::laban::score::Symbol;
 use spherebody_core::laban::{self, Format, Score};
 use std::path::PathBuf;
@@ -190,7 +196,62 @@ impl PyScore {
         Ok(d)
     }
 
+    /// The score drawn as a notator writes it: an SVG document (staff, bar lines, columns
+    /// named at their foot, direction symbols shaded by level, lengths by duration).
+    fn svg(&self) -> String {
+        staff_svg(&self.score)
+    }
+
+    /// How far `other` agrees with this score: per body part its symbols in order (a
+    /// repeat of a part's last symbol is a hold, not counted), matched when the same
+    /// symbol ends within `beat_tolerance` beats. Returns {symbols, matched, missing,
+    /// extra} (missing: this score's symbols `other` lacks; extra: the reverse).
+    #[pyo3(signature = (other, *, beat_tolerance = 1.0))]
+    fn agreement<'py>(&self, py: Python<'py>, other: &PyScore, beat_tolerance: f64) -> PyResult<Bound<'py, PyDict>> {
+        let a = agreement(&self.score, &other.score, beat_tolerance);
+        let d = PyDict::new(py);
+        d.set_item("symbols", a.symbols)?;
+        d.set_item("matched", a.matched)?;
+        d.set_item("missing", a.missing)?;
+        d.set_item("extra", a.extra)?;
+        Ok(d)
+    }
+
     fn __repr__(&self) -> String {
         format!("<Score '{}': {} symbols, {:.2} s>", self.score.title, self.score.movements.len(), self.score.duration_s())
     }
+}
+
+/// A motion of `body` read back as a score: parent-relative `rotations_wxyz` (N, J, 4), the
+/// root's `translations` (N, J, 3) or none, frames `frame_time_s` apart. The staff is
+/// `like`'s (its timing, its columns, keyframes or not) or, without one, a
+/// LabanotationSuite gesture's (head, upper arms and forearms, keyframes). Returns the
+/// score and, per symbol, the angle (degrees) between the part and the direction written.
+#[pyfunction]
+#[pyo3(signature = (body, rotations_wxyz, *, translations = None, frame_time_s, like = None, title = "take", keyframes = None))]
+#[allow(clippy::too_many_arguments)]
+pub fn transcribe<'py>(
+    py: Python<'py>,
+    body: &PyBody,
+    rotations_wxyz: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+    translations: Option<PyArrayLikeDyn<'py, f64, AllowTypeChange>>,
+    frame_time_s: f64,
+    like: Option<&PyScore>,
+    title: &str,
+    keyframes: Option<bool>,
+) -> PyResult<(PyScore, Vec<f64>)> {
+    let model = body.model.clone();
+    let (q, n, _) = rotations_arg(&model, &rotations_wxyz)?;
+    let nj = model.n_joints();
+    let t: Vec<DVec3> = match &translations {
+        None => Vec::new(),
+        Some(a) => f64_data(a, "translations", &[Some(n), Some(nj), Some(3)])?.0.chunks_exact(3).map(|c| DVec3::new(c[0], c[1], c[2])).collect(),
+    };
+    let mut opts = like.map_or_else(|| TranscribeOptions::gesture(title), |s| TranscribeOptions::like(&s.score));
+    opts.title = title.to_string();
+    if let Some(k) = keyframes {
+        opts.keyframes = k;
+    }
+    let tr = py.detach(|| transcribe_motion(&model, &q, &t, n, frame_time_s, &opts)).py_err()?;
+    Ok((PyScore { score: tr.score, warnings: Vec::new() }, tr.class_angle_deg))
 }

@@ -32,6 +32,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<capture::PyCapture>()?;
     m.add_class::<capture::PyAnimation>()?;
     m.add_class::<laban::PyScore>()?;
+    m.add_function(wrap_pyfunction!(laban::transcribe, m)?)?;
     m.add_class::<raster::PyCamera>()?;
     m.add_class::<decompose::PySolid>()?;
     m.add_function(wrap_pyfunction!(render::render, m)?)?;

@@ -9,7 +9,8 @@
     spherebody capture FILE.bvh | FILE.amc --asf FILE.asf | FILE.c3d [-o MOTION.json]
                                             what the importer found, and how it lands on the body
     spherebody animate CAPTURE [--mode M] [--slow K] -o OUT.mp4|DIR   video + contacts
-    spherebody laban SCORE [-o OUT.laban|OUT.json]   a Labanotation score listed, or converted
+    spherebody laban SCORE [-o OUT.mp4|.json|.html] [--draw S.svg]   a Labanotation score performed, drawn
+    spherebody transcribe TAKE -o TAKE.laban|.json   a take written as a score
     spherebody fit MESH_OR_SECTIONS [--tolerance M | --spheres N] -o SPHERES.json
     spherebody export-mjcf | export-urdf [MODEL] -o BODY.xml|urdf
     spherebody view [MOTION ...] | export-html MOTION ... -o VIEW.html   the browser viewer

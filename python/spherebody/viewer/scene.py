@@ -54,12 +54,14 @@ def _common_timeline(takes: list[Take]) -> tuple[float, int, list[tuple[np.ndarr
 
 class ViewScene:
     """Bodies over one timeline. `spacing_m` puts each further body that far to the side
-    (the body's +y, its left) so that several takes are seen side by side."""
+    (the body's +y, its left) so that several takes are seen side by side; `score_svg`, a
+    score's staff (``Score.svg()``), is drawn beside them with a playhead on the frame."""
 
-    def __init__(self, takes: list[Take], *, environment: Environment | None = None, title: str = "", spacing_m: float = 1.0):
+    def __init__(self, takes: list[Take], *, environment: Environment | None = None, title: str = "", spacing_m: float = 1.0, score_svg: str | None = None):
         if not takes:
             raise ValueError("nothing to view: give at least one motion")
         self.environment = environment
+        self.score_svg = score_svg  # a Labanotation staff (Score.svg()) shown beside the figure, with a playhead
         self._encoded: bytes | None = None
         self.title = title or ", ".join(t.name for t in takes)
         self.frame_time_s, self.n_frames, series = _common_timeline(takes)
@@ -295,6 +297,7 @@ class ViewScene:
             "kind": "scene" if patch is None else "patch", "title": self.title, "frame_time_s": self.frame_time_s,
             "n_frames": self.n_frames, "direction_cos": DIRECTION_COS, "direction_names": list(DIRECTION_NAMES),
             "bodies": bodies, "polygons": polygons, "contact_lines": lines, "patch": patch,
+            "score_svg": self.score_svg if patch is None else None,
         }
         return wire.encode(header, arrays)
 

@@ -9,6 +9,7 @@ pub mod ms_json;
 pub mod perform;
 pub mod processors;
 pub mod score;
+pub mod staff_svg;
 pub mod transcribe;
 
 pub use score::Score;
