@@ -69,6 +69,7 @@ bench: build $(STAMPS)/bench-deps $(STAMPS)/chromium
 	$(BIN)/python bench/fit_bench.py
 	$(BIN)/python bench/animate_bench.py
 	$(BIN)/python bench/viewer_bench.py
+	$(BIN)/python bench/laban_bench.py
 
 # Refit the reference adults' committed models (crates/spherebody-core/data/default-*.json)
 # after a change to the anthropometric data or to the sphere decomposition.

@@ -160,3 +160,18 @@ def test_the_command_performs_a_score_to_a_motion_and_refuses_what_it_cannot_wri
     assert r.returncode == 2 and r.stderr.count("\n") == 1 and "clap.gif" in r.stderr
     r = subprocess.run([*CLI[:-1], "transcribe", str(CLAP), "-o", str(tmp_path / "x.txt")], capture_output=True, text=True)
     assert r.returncode == 2 and "score file" in r.stderr
+
+
+@pytest.mark.parametrize("name", ["clap", "wave"])
+def test_against_the_performers_the_movement_is_human_and_transcription_sees_them(name):
+    from spherebody.laban_figures import performers
+
+    takes = sorted((C / "bvh" / f"mae_{name}").glob("*.bvh"))
+    assert len(takes) == 5
+    r = performers(C / "bvh" / f"mae_{name}" / f"{name}.laban", takes)
+    n, g = r["nominal_deg"], r["generated_deg"]
+    # measured: claps 100 % within 45° (median 17.8°), waves 93 % (20.1°), both ways
+    assert np.mean(g <= 45) >= np.mean(n <= 45) >= (1.0 if name == "clap" else 0.9)
+    assert np.median(g) <= np.median(n) + 0.5
+    assert len(r["class_nearest"]) >= 5 and np.mean(r["class_nearest"]) >= 0.95
+    assert sum(a["matched"] for a in r["agreement"]) >= 4

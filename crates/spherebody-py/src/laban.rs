@@ -15,7 +15,9 @@ use numpy::{AllowTypeChange, PyArrayLikeDyn};
 use spherebody_core::laban::perform::{perform, PerformOptions};
 use spherebody_core::laban::staff_svg::staff_svg;
 use spherebody_core::laban::transcribe::{agreement, transcribe as transcribe_motion, TranscribeOptions};
-use spherebody_core::laban::score::Symbol;
+use spherebody_core::laban::concepts::{direction_vector as concept_vector, Piece};
+use spherebody_core::laban::observe::{nearest, Parts, Posed};
+use spherebody_core::laban::score::{Horizontal, Level, Side, Symbol};
 use spherebody_core::laban::{self, Format, Score};
 use std::path::PathBuf;
 
@@ -254,4 +256,82 @@ pub fn transcribe<'py>(
     }
     let tr = py.detach(|| transcribe_motion(&model, &q, &t, n, frame_time_s, &opts)).py_err()?;
     Ok((PyScore { score: tr.score, warnings: Vec::new() }, tr.class_angle_deg))
+}
+
+fn piece_named(name: &str) -> PyResult<Piece> {
+    [Piece::Arm, Piece::UpperArm, Piece::LowerArm, Piece::Leg, Piece::Thigh, Piece::LowerLeg, Piece::Head]
+        .into_iter()
+        .find(|p| p.name() == name)
+        .ok_or_else(|| Error::Value(format!("part '{name}': expected arm, upper_arm, lower_arm, leg, thigh, lower_leg or head")))
+        .py_err()
+}
+
+/// Where the parts point over a motion, as the notation reads them: (N, P, 3) unit vectors
+/// in the body frame of the standard cross (x forward where the pelvis faces, y left, z up),
+/// for `parts` as (part, side) pairs — part one of arm, upper_arm, lower_arm, leg, thigh,
+/// lower_leg (side 'left' or 'right') or head (side None).
+#[pyfunction]
+#[pyo3(signature = (body, rotations_wxyz, *, translations = None, parts))]
+pub fn part_directions<'py>(
+    py: Python<'py>,
+    body: &PyBody,
+    rotations_wxyz: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+    translations: Option<PyArrayLikeDyn<'py, f64, AllowTypeChange>>,
+    parts: Vec<(String, Option<String>)>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let model = body.model.clone();
+    let (q, n, _) = rotations_arg(&model, &rotations_wxyz)?;
+    let nj = model.n_joints();
+    let t: Vec<DVec3> = match &translations {
+        None => Vec::new(),
+        Some(a) => f64_data(a, "translations", &[Some(n), Some(nj), Some(3)])?.0.chunks_exact(3).map(|c| DVec3::new(c[0], c[1], c[2])).collect(),
+    };
+    let mut wanted = Vec::new();
+    for (part, side) in &parts {
+        let piece = piece_named(part)?;
+        let side = match side.as_deref() {
+            None => None,
+            Some("left") => Some(Side::Left),
+            Some("right") => Some(Side::Right),
+            Some(o) => return Err(Error::Value(format!("side '{o}': expected 'left' or 'right'"))).py_err(),
+        };
+        if (piece == Piece::Head) != side.is_none() {
+            return Err(Error::Value(format!("part '{part}': the head has no side, every other part needs one"))).py_err();
+        }
+        wanted.push((piece, side));
+    }
+    let observed = Parts::new(&model).py_err()?;
+    let out: Vec<f64> = py.detach(|| {
+        (0..n)
+            .flat_map(|f| {
+                let posed = Posed::new(&model, &q[f * nj..(f + 1) * nj], if t.is_empty() { DVec3::ZERO } else { t[f * nj] });
+                wanted.iter().flat_map(|&(p, s)| observed.direction(&model, &posed, p, s).to_array()).collect::<Vec<_>>()
+            })
+            .collect()
+    });
+    array(py, out, &[n, wanted.len(), 3])
+}
+
+/// The unit vector (body frame: x forward, y left, z up) of a direction symbol, e.g.
+/// `direction_vector("right-forward", "high")`.
+#[pyfunction]
+pub fn direction_vector(horizontal: &str, level: &str) -> PyResult<(f64, f64, f64)> {
+    let h = Horizontal::parse(horizontal).ok_or_else(|| Error::Value(format!("direction '{horizontal}': expected place, forward, right-forward, right, … left-forward"))).py_err()?;
+    let l = Level::parse(level).ok_or_else(|| Error::Value(format!("level '{level}': expected low, middle or high"))).py_err()?;
+    let v = concept_vector(h, l);
+    Ok((v.x, v.y, v.z))
+}
+
+/// The nearest of the 26 directions to each of `vectors` (M, 3) in the body frame:
+/// (horizontal, level, angle in degrees) per vector.
+#[pyfunction]
+pub fn nearest_direction(vectors: PyArrayLikeDyn<'_, f64, AllowTypeChange>) -> PyResult<Vec<(String, String, f64)>> {
+    let (data, _) = f64_data(&vectors, "vectors", &[None, Some(3)])?;
+    Ok(data
+        .chunks_exact(3)
+        .map(|c| {
+            let ((h, l), a) = nearest(DVec3::new(c[0], c[1], c[2]).normalize_or_zero());
+            (h.name().to_string(), l.name().to_string(), a)
+        })
+        .collect())
 }

@@ -33,6 +33,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<capture::PyAnimation>()?;
     m.add_class::<laban::PyScore>()?;
     m.add_function(wrap_pyfunction!(laban::transcribe, m)?)?;
+    m.add_function(wrap_pyfunction!(laban::part_directions, m)?)?;
+    m.add_function(wrap_pyfunction!(laban::direction_vector, m)?)?;
+    m.add_function(wrap_pyfunction!(laban::nearest_direction, m)?)?;
     m.add_class::<raster::PyCamera>()?;
     m.add_class::<decompose::PySolid>()?;
     m.add_function(wrap_pyfunction!(render::render, m)?)?;
