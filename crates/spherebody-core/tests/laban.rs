@@ -144,6 +144,9 @@ fn names_read_in_every_spelling_the_formats_use() {
     assert_eq!(Level::parse("Normal"), Some(Level::Middle));
 }
 
+use spherebody_core::laban::perform::{perform, PerformOptions};
+use spherebody_core::laban::transcribe::{transcribe, TranscribeOptions};
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 400, ..ProptestConfig::default() })]
 
@@ -166,7 +169,17 @@ proptest! {
             Ok((score, _)) => {
                 let (out, _) = laban::write(&score, format).expect("a valid score writes");
                 let (again, _) = laban::parse(&out, "again", format).expect("reads back");
-                prop_assert_eq!(again, score);
+                prop_assert_eq!(&again, &score);
+                // and is performed, or refused on one line, never a panic
+                match perform(&score, common::body(), &PerformOptions { fps: 10.0, untangle: false, level: 0 }) {
+                    Ok(p) => {
+                        let opts = TranscribeOptions::like(&score);
+                        if let Err(e) = transcribe(common::body(), &p.rotations, &p.translations, p.n_frames, p.frame_time_s, &opts) {
+                            prop_assert_eq!(e.to_string().lines().count(), 1);
+                        }
+                    }
+                    Err(e) => prop_assert_eq!(e.to_string().lines().count(), 1),
+                }
             }
             Err(e) => prop_assert_eq!(e.to_string().lines().count(), 1),
         }

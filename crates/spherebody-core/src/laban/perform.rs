@@ -129,6 +129,9 @@ fn smooth(t: f64, t0: f64, t1: f64) -> f64 {
     s * s * (3.0 - 2.0 * s)
 }
 
+/// The longest score performed (an hour).
+pub const MAX_DURATION_S: f64 = 3600.0;
+
 /// Tolerated overlap beyond the soft depth after untangling (metres).
 const TOLERANCE_M: f64 = 0.0;
 
@@ -257,6 +260,9 @@ pub fn perform(score: &Score, model: &BodyModel, opts: &PerformOptions) -> Resul
         tr.push(t0, t1, [q1, q2]);
     }
     let duration = score.duration_s();
+    if !(duration.is_finite() && duration <= MAX_DURATION_S) {
+        return Err(Error::value(format!("the score lasts {duration} s; a performance is at most {MAX_DURATION_S} s")));
+    }
     let n = ((duration * opts.fps).round() as usize + 1).max(1);
     let dt = 1.0 / opts.fps;
     let mut rotations = vec![DQuat::IDENTITY; n * nj];
