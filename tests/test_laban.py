@@ -175,3 +175,28 @@ def test_against_the_performers_the_movement_is_human_and_transcription_sees_the
     assert np.median(g) <= np.median(n) + 0.5
     assert len(r["class_nearest"]) >= 5 and np.mean(r["class_nearest"]) >= 0.95
     assert sum(a["matched"] for a in r["agreement"]) >= 4
+
+
+def test_an_arm_moving_across_the_chest_goes_round_it():
+    import json
+
+    def key(ms, rf, _, ru):
+        return {"start time": [str(ms)], "duration": ["0"], "head": ["Forward", "Normal"], "right elbow": list(ru), "right wrist": list(rf),
+                "left elbow": ["Place", "Low"], "left wrist": ["Place", "Low"], "rotation": ["ToRight", "0"]}
+    gesture = {"across": {
+        "Position0": key(1, ("Place", "Low"), None, ("Place", "Low")),
+        "Position1": key(1500, ("Left", "Low"), None, ("Left", "Low")),
+    }}
+    score = sb.Score.from_text(json.dumps(gesture), format="json")
+    body = sb.Body.default()
+    p = score.perform(body)
+    rows = sb.contacts_over_motion(body, p["rotations_wxyz"], translations=p["translations"], frame_time_s=p["frame_time_s"]).rows()
+    own = np.asarray(rows["sphere_b"]) >= 0
+    assert not ((np.asarray(rows["kind"]) == "overlap") & own & (np.asarray(rows["distance_m"]) < -0.015)).any()
+    # the right arm notated to the left low, through the body: it goes round in front of it
+    d = sb.laban.part_directions(body, p["rotations_wxyz"], translations=p["translations"], parts=[("arm", "right")])[:, 0]
+    assert p["untangled_frames"] > 0
+    assert d[-1, 1] > 0.3 and d[-1, 0] > 0.3  # across to the left, in front
+    free = sb.Score.from_text(json.dumps(gesture), format="json").perform(body, untangle=False)
+    through = sb.laban.part_directions(body, free["rotations_wxyz"], parts=[("arm", "right")])[:, 0]
+    assert through[-1, 0] < d[-1, 0] - 0.2  # without the monitor's collision check it would be in the body

@@ -12,10 +12,10 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from ._core import Body, Score, transcribe
+from ._core import Body, Score, direction_vector, nearest_direction, part_directions, transcribe
 from .takes import Take, UsageError, on_body
 
-__all__ = ["perform", "transcribe_take", "load_score"]
+__all__ = ["perform", "transcribe_take", "load_score", "part_directions", "nearest_direction", "direction_vector", "transcribe"]
 
 
 def load_score(score: Score | str | os.PathLike) -> Score:

@@ -133,6 +133,14 @@ fn overlaps(model: &BodyModel, state: &State, opts: &Options, margin: f64) -> (V
     (out, worst)
 }
 
+/// The segment pairs of `pose` overlapping deeper than their soft tissue allows.
+pub fn overlapping_pairs(model: &BodyModel, pose: &Pose, level: usize) -> Result<Vec<[usize; 2]>> {
+    let mut state = State::new(model, level)?;
+    state.update(model, pose, None, false)?;
+    let (pairs, _) = overlaps(model, &state, &Options::default(), 0.0);
+    Ok(pairs.iter().map(|p| p.seg).collect())
+}
+
 /// Solves a small symmetric positive definite system in place (Cholesky); false if singular.
 fn solve(a: &mut [f64], b: &mut [f64], n: usize) -> bool {
     for i in 0..n {

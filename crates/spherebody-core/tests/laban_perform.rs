@@ -47,6 +47,6 @@ fn every_corpus_score_is_performed_as_notated() {
         eprintln!("{w}");
     }
     // The misses are the symbols whose direction lies outside the joints' ranges or
-    // through another part (forearms crossing at one point); measured: 97.3 %.
+    // through another part (forearms crossing at one point); measured: 97.4 %.
     assert!(within as f64 >= 0.97 * errors.len() as f64, "only {within} of {} symbols within 10°", errors.len());
 }

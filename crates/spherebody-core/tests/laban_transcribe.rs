@@ -39,8 +39,8 @@ fn performed_scores_transcribe_back_to_themselves() {
         }
     }
     eprintln!("{identical} of {} scores identical; {matched} of {symbols} symbols", paths.len());
-    // measured: 79 of 94, 1203 of 1265; the rest are symbols the body cannot reach (a
+    // measured: 81 of 94, 1222 of 1265; the rest are symbols the body cannot reach (a
     // direction outside the ranges or through the body), limbs notated "place middle"
     // (read as hanging, as "place low") and turns under 5°
-    assert!(identical >= 75 && matched as f64 >= 0.94 * symbols as f64, "{identical} scores identical, {matched} of {symbols} symbols");
+    assert!(identical >= 78 && matched as f64 >= 0.95 * symbols as f64, "{identical} scores identical, {matched} of {symbols} symbols");
 }

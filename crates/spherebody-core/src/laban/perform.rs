@@ -9,7 +9,9 @@
 //!    symbol sets both segments; an upper segment's symbol alone carries the lower one with
 //!    it; a lower segment's symbol alone leaves the upper one where it is. At each
 //!    symbol's end the processor gives its joints' rotations there (a *key*); the starting
-//!    position's symbols give the keys at time 0.
+//!    position's symbols give the keys at time 0. A key that would put the limb inside
+//!    another part (a right arm notated to the left low) is turned towards the front until
+//!    it is free (`go_round`): across the body an arm passes in front of it.
 //! 3. Between keys each joint turns along the shortest arc (slerp) with a smooth start and
 //!    stop (3s² − 2s³), from where the part was when the symbol began; a part holds its
 //!    key until its next symbol. Turns of the whole body turn the root about the vertical
@@ -198,6 +200,37 @@ fn supervise(model: &BodyModel, rotations: &mut [DQuat], translations: &[DVec3],
     Ok((untangled, held, residual))
 }
 
+/// The limb's key for its targets, or where the targets lie in the body (a right arm
+/// notated to the left low, through the hips) the nearest free one in front: the targets
+/// turned towards the front 2° at a time, up to 90°, until the limb at its key overlaps
+/// no other part. Across the body an arm passes in front of it, as a dancer's does.
+fn go_round(model: &BodyModel, frame: &[DQuat], limb: &super::processors::Limb, upper: Option<DVec3>, lower: Option<DVec3>, level: usize) -> Result<(DQuat, DQuat)> {
+    let mine = [model.joint_child[limb.base], model.joint_child[limb.hinge], model.joint_child[limb.end]];
+    let mut pose = Pose::rest(model);
+    let mut free = |q: (DQuat, DQuat)| -> Result<bool> {
+        pose.rotation.copy_from_slice(frame);
+        pose.rotation[limb.base] = q.0;
+        pose.rotation[limb.hinge] = q.1;
+        Ok(!crate::untangle::overlapping_pairs(model, &pose, level)?.iter().any(|p| mine.contains(&p[0]) != mine.contains(&p[1])))
+    };
+    let first = limb.solve_in_range(model, frame, upper, lower);
+    let Some(main) = upper.or(lower) else { return Ok(first) };
+    let axis = main.cross(DVec3::X);
+    if free(first)? || axis.length() < 1e-6 {
+        return Ok(first);
+    }
+    let axis = axis.normalize();
+    let room = main.angle_between(DVec3::X);
+    for step in 1..=45 {
+        let turn = DQuat::from_axis_angle(axis, (2.0 * step as f64).to_radians().min(room));
+        let q = limb.solve_in_range(model, frame, upper.map(|v| turn * v), lower.map(|v| turn * v));
+        if free(q)? {
+            return Ok(q);
+        }
+    }
+    Ok(first)
+}
+
 /// Performs `score` on `model`.
 pub fn perform(score: &Score, model: &BodyModel, opts: &PerformOptions) -> Result<Performance> {
     if !(opts.fps.is_finite() && opts.fps > 0.0 && opts.fps <= 1000.0) {
@@ -256,7 +289,7 @@ pub fn perform(score: &Score, model: &BodyModel, opts: &PerformOptions) -> Resul
         let mut frame = vec![DQuat::IDENTITY; nj];
         frame[limb.base] = prev[0];
         frame[limb.hinge] = prev[1];
-        let (q1, q2) = limb.solve_in_range(model, &frame, upper, lower);
+        let (q1, q2) = if opts.untangle { go_round(model, &frame, limb, upper, lower, opts.level)? } else { limb.solve_in_range(model, &frame, upper, lower) };
         tr.push(t0, t1, [q1, q2]);
     }
     let duration = score.duration_s();
