@@ -9,8 +9,8 @@
 3. against the performers (MAE claps and waves, five each): the performers' parts within
    45° of the score's nominal directions, and of the generated movement; the performer's
    nearest direction class being the score's; each capture transcribed: its symbols the
-   class nearest the performer's part at their end, the part still in that class a beat
-   later, and the agreement with the hand-written score.
+   class nearest the performer's part at their end, ending within a beat of where the part
+   settles, and the agreement with the hand-written score.
 
     make bench        (or: .venv/bin/python bench/laban_bench.py)
 """
@@ -71,9 +71,9 @@ def against_performers(body: sb.Body) -> None:
         print(f"  performers within 45° of the nominal direction: {np.mean(n <= 45):.0%} (median {np.median(n):.1f}°)")
         print(f"  performers within 45° of the generated movement: {np.mean(g <= 45):.0%} (median {np.median(g):.1f}°)")
         print(f"  performer's nearest direction is the score's: {np.mean(r['nominal_class']):.0%}")
-        c, s = r["class_nearest"], r["settle_deg"]
+        c, s = r["class_nearest"], r["settle_beats"]
         print(f"  transcribed symbols: {len(c)}; the class nearest the performer's part at their end: {np.mean(c):.0%}; "
-              f"still within 22.5° a beat later: {np.mean(s <= 22.5):.0%}")
+              f"ending within a beat of where the part settles: {np.mean(s <= 1.0):.0%} (median {np.median(s):.2f} beats)")
         a = r["agreement"]
         print(f"  agreement with the hand-written score: {sum(x['matched'] for x in a)} of {sum(x['symbols'] for x in a)} symbols "
               "(per performer: " + ", ".join(f"{x['matched']}/{x['symbols']}" for x in a) + ")")

@@ -174,6 +174,8 @@ def test_against_the_performers_the_movement_is_human_and_transcription_sees_the
     assert np.mean(g <= 45) >= np.mean(n <= 45) >= (1.0 if name == "clap" else 0.9)
     assert np.median(g) <= np.median(n) + 0.5
     assert len(r["class_nearest"]) >= 5 and np.mean(r["class_nearest"]) >= 0.95
+    # measured: 80 % of the transcribed symbols end within a beat of where the part settles
+    assert np.mean(r["settle_beats"] <= 1.0) >= 0.75
     assert sum(a["matched"] for a in r["agreement"]) >= 4
 
 

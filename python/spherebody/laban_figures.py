@@ -23,8 +23,10 @@ def _angles(d: np.ndarray, v) -> np.ndarray:
 
 def performers(score_path: str | Path, takes: list[str | Path], body: Body | None = None) -> dict:
     """Per symbol and performer: the angle from the performer's part to the score's nominal
-    direction and to the generated part; the transcription's classes against the
-    performer's part; the agreement of each transcription with the score."""
+    direction and to the generated part, and whether the performer's nearest class is the
+    score's; per transcribed symbol: whether its class is the nearest to the performer's
+    part at its end, and how many beats its end is from where the part settles; the
+    agreement of each transcription with the score."""
     body = body or Body.default()
     score = Score.load(score_path)
     perf = score.perform(body)
@@ -52,14 +54,18 @@ def performers(score_path: str | Path, takes: list[str | Path], body: Body | Non
             at = np.array([d[f, parts.index((m["part"], m["side"]))] for f, m in zip(frames, moved)])
             seen = nearest_direction(at)
             classes += [(s[0], s[1]) == (m["horizontal"], m["level"]) for s, m in zip(seen, moved)]
-            # where the part settles: the frame within a beat after the symbol's end that
-            # its direction changes least into (it is still there)
+            # where the part settles, from the capture itself (unsmoothed): the frame of
+            # least angular speed within two beats of the symbol's end — it comes to rest
+            # there, or slows most before flowing into its next movement
+            step = np.degrees(np.arccos(np.clip((d[1:] * d[:-1]).sum(-1), -1.0, 1.0))) / take.frame_time_s
+            speed = np.vstack([step[:1], step])  # (N, P): degrees a second
+            reach = int(round(2 * beat / take.frame_time_s))
             for f, m in zip(frames, moved):
                 k = parts.index((m["part"], m["side"]))
-                after = d[f : f + max(1, int(round(beat / take.frame_time_s))) + 1, k]
-                settle.append(_angles(after, d[f, k]).max())
+                lo, hi = max(0, f - reach), min(len(d), f + reach + 1)
+                settle.append(abs(lo + int(np.argmin(speed[lo:hi, k])) - f) * take.frame_time_s / beat)
         agree.append(score.agreement(back))
     return {
         "nominal_deg": np.array(nominal), "generated_deg": np.array(generated), "nominal_class": np.array(nominal_class, bool),
-        "class_nearest": np.array(classes, bool), "settle_deg": np.array(settle), "agreement": agree,
+        "class_nearest": np.array(classes, bool), "settle_beats": np.array(settle), "agreement": agree,
     }

@@ -39,7 +39,7 @@ fn performed_scores_transcribe_back_to_themselves() {
         }
     }
     eprintln!("{identical} of {} scores identical; {matched} of {symbols} symbols", paths.len());
-    // measured: 81 of 94, 1222 of 1265; the rest are symbols the body cannot reach (a
+    // measured: 82 of 94, 1224 of 1265; the rest are symbols the body cannot reach (a
     // direction outside the ranges or through the body), limbs notated "place middle"
     // (read as hanging, as "place low") and turns under 5°
     assert!(identical >= 78 && matched as f64 >= 0.95 * symbols as f64, "{identical} scores identical, {matched} of {symbols} symbols");

@@ -2,7 +2,8 @@
 //!
 //! Per part (an arm, upper arm, forearm, leg, thigh, lower leg or the head, as the staff's
 //! columns name them) its direction in the standard cross (`observe`) is followed frame by
-//! frame, lightly smoothed (a 0.1 s window) against a capture's jitter. The part *moves*
+//! frame; its speed is read lightly smoothed (a 0.1 s window) against a capture's jitter,
+//! its direction class unsmoothed. The part *moves*
 //! while its direction turns faster than [`REST_DEG_S`]; a movement ends where it
 //! settles — it comes to rest, or slows to under a third of its speed on both sides (one
 //! movement flowing into the next). A movement that turns the part by at least half the
@@ -98,14 +99,15 @@ fn settles(speed: &[f64], values_turn: impl Fn(usize, usize) -> f64) -> Vec<Sett
         }
         // a movement starts and ends where it is all but still (a fifth of the rest speed),
         // not where it crosses the rest speed: a slow approach to the end is part of it
+        // while it keeps slowing down (a capture's drift at rest is not)
         let still = REST_DEG_S / 5.0;
         let mut a = a;
-        while a > 0 && speed[a - 1] > still && speed[a - 1] <= REST_DEG_S {
+        while a > 0 && speed[a - 1] > still && speed[a - 1] <= REST_DEG_S && speed[a - 1] <= speed[a] {
             a -= 1;
         }
         let mut b = i.min(n - 1);
         let cap = b + (b - a);
-        while b + 1 < n && b < cap && speed[b] > still && speed[b] <= REST_DEG_S {
+        while b + 1 < n && b < cap && speed[b] > still && speed[b] <= REST_DEG_S && speed[b + 1] <= speed[b] {
             b += 1;
         }
         i = b.max(i);
@@ -200,20 +202,21 @@ pub fn transcribe(model: &BodyModel, rotations: &[DQuat], translations: &[DVec3]
         let raw: Vec<DVec3> = posed.iter().map(|p| parts.direction(model, p, piece, side)).collect();
         let d = smooth(&raw, half);
         let sp = speeds(n, dt, |a, b| d[a].angle_between(d[b]).to_degrees());
-        let mut current = nearest(d[first_frame]).0;
+        let mut current = nearest(raw[first_frame]).0;
         let mut mine = Vec::new();
         for s in settles(&sp, |a, b| d[a].angle_between(d[b]).to_degrees()) {
             if s.end <= first_frame {
                 continue;
             }
-            let c = nearest(d[s.end]).0;
+            let c = nearest(raw[s.end]).0;
             if c != current {
                 mine.push((s.start, s.end, c));
                 current = c;
             }
         }
         symbols.push(mine);
-        dirs_all.push(d);
+        // the class is the part's own direction at the frame, unsmoothed
+        dirs_all.push(raw);
     }
     let push = |movements: &mut Vec<Movement>, class_angle: &mut Vec<f64>, column: i32, m: (u32, f64, f64), c: (Horizontal, Level), d: DVec3| {
         movements.push(Movement { column, measure: m.0, beat: m.1, duration: m.2, hold: false, symbol: Symbol::Direction { horizontal: c.0, level: c.1 } });
