@@ -202,3 +202,23 @@ def test_an_arm_moving_across_the_chest_goes_round_it():
     free = sb.Score.from_text(json.dumps(gesture), format="json").perform(body, untangle=False)
     through = sb.laban.part_directions(body, free["rotations_wxyz"], parts=[("arm", "right")])[:, 0]
     assert through[-1, 0] < d[-1, 0] - 0.2  # without the monitor's collision check it would be in the body
+
+
+def test_a_score_is_a_take_for_every_command(tmp_path):
+    bad = C / "laban" / "microsoft" / "bad.json"
+    run = lambda *a: subprocess.run([sys.executable, "-m", "spherebody.cli", *map(str, a)], capture_output=True, text=True)
+    r = run("capture", CLAP)
+    assert r.returncode == 0 and "a Labanotation score" in r.stdout and "100% reached within 10°" in r.stdout, r.stderr
+    r = run("contacts", bad)
+    assert r.returncode == 0 and "first contact: left hand / right hand" in r.stdout, r.stderr
+    r = run("angles", bad, "-o", tmp_path / "bad.csv")
+    assert r.returncode == 0, r.stderr
+    # the viewer's scene of a performed score carries its staff
+    from spherebody.viewer import scene_of
+
+    scene = scene_of([CLAP])
+    assert scene.score_svg is not None and scene.score_svg.startswith("<svg")
+    # a motion JSON is still a motion, not a score
+    motion = tmp_path / "clap.json"
+    assert run("laban", CLAP, "-o", motion).returncode == 0
+    assert not sb.takes.is_score(motion) and sb.takes.is_score(bad) and sb.takes.is_score(CLAP)

@@ -35,7 +35,10 @@ def perform(score: Score | str | os.PathLike, body: Body | None = None, *, fps: 
     p = s.perform(body, fps=fps, untangle=untangle)
     notes = list(s.warnings) + list(p["notes"])
     name = s.title or (Path(score).stem if not isinstance(score, Score) else "score")
-    return Take(name, body, p["rotations_wxyz"], p["translations"], p["frame_time_s"], rig="labanotation", note="; ".join(notes))
+    return Take(
+        name, body, p["rotations_wxyz"], p["translations"], p["frame_time_s"], rig="labanotation",
+        n_frames_in_file=len(p["rotations_wxyz"]), note="; ".join(notes), score=s,
+    )
 
 
 def transcribe_take(take: Take | str | os.PathLike, *, like: Score | None = None, body: Body | None = None, title: str | None = None, **take_options) -> tuple[Score, list[float]]:

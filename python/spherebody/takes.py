@@ -1,6 +1,7 @@
-"""A take from a file, on a sphere body: the one path from a capture file (BVH, ASF/AMC) or
-the project's motion JSON to the per-frame inputs of ``Body.forward_batch``, shared by
-``animate``, ``view`` and ``export-html``."""
+"""A take from a file, on a sphere body: the one path from a capture file (BVH, ASF/AMC),
+the project's motion JSON or a Labanotation score (performed) to the per-frame inputs of
+``Body.forward_batch``, shared by ``animate``, ``view``, ``export-html``, ``contacts`` and
+``angles``."""
 
 from __future__ import annotations
 
@@ -51,6 +52,32 @@ class Take:
     n_frames_in_file: int = 0
     unmapped_segments: tuple[str, ...] = ()
     note: str = ""
+    score: object | None = None  # the Score a performed take came from
+
+
+SCORE_SUFFIXES = (".laban", ".xml")
+
+
+def is_score(path: str | Path) -> bool:
+    """Whether `path` is a Labanotation score: MAE XML (.laban, .xml), or a JSON file that is
+    a LabanotationSuite gesture (one entry of keyframes Position0, …) rather than a
+    ``spherebody.motion``."""
+    import json
+
+    path = Path(path)
+    if path.suffix.lower() in SCORE_SUFFIXES:
+        return True
+    if path.suffix.lower() != ".json":
+        return False
+    try:
+        with open(path, encoding="utf-8") as f:
+            head = json.load(f)
+    except (OSError, ValueError):
+        return False  # the motion reader says what is wrong
+    if not isinstance(head, dict) or "format" in head or len(head) != 1:
+        return False
+    gesture = next(iter(head.values()))
+    return isinstance(gesture, dict) and any(str(k).startswith("Position") for k in gesture)
 
 
 def on_body(
@@ -70,13 +97,18 @@ def on_body(
 ) -> Take:
     """The take in `path` on `body` (retargeted by a built-in or `map_path` joint map), or on
     a sphere body built from the file's own skeleton (`skeleton`, or when no map fits and not
-    `strict`). A ``spherebody.motion`` JSON file is read as it is, on `body`. With
+    `strict`). A ``spherebody.motion`` JSON file is read as it is, on `body`; a Labanotation
+    score is performed by `body` (``laban.perform``). With
     `fit_performer`, the default body of `sex` is first rebuilt at the performer's size
     (``retarget.performer_body``). ``untangle=False`` keeps the overlaps the retargeted
     capture asks for (``retarget(untangle=)``)."""
     from .retarget import load_map, performer_body, retarget, skeleton_motion
 
     path = Path(path)
+    if is_score(path):
+        from .laban import perform
+
+        return perform(path, body, untangle=untangle)
     if path.suffix.lower() == ".json":
         m = Motion.load(body, path)
         return Take(path.name, body, m.rotations_wxyz, m.translations, m.frame_time_s, m.template, n_frames_in_file=m.n_frames)

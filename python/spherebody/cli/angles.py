@@ -36,7 +36,9 @@ def cmd_angles(args: argparse.Namespace) -> int:
     if not args.take:
         raise UsageError("give a take (BVH, AMC with --asf, motion or pose JSON), or --list")
     path = Path(args.take)
-    if path.suffix.lower() == ".json":
+    from ..takes import is_score
+
+    if path.suffix.lower() == ".json" and not is_score(path):
         body = body_of(args)
         try:
             motion = Motion.load(body, path)
@@ -45,7 +47,7 @@ def cmd_angles(args: argparse.Namespace) -> int:
             rotations, frame_time_s = Pose.load(body, path).rotations_wxyz[None], 1.0
     else:
         take = take_of(args, path)
-        if take.note:
+        if take.note and take.score is None:
             raise UsageError(f"{take.note}: its own skeleton has no anatomical angles")
         body, rotations, frame_time_s = take.body, take.rotations_wxyz, take.frame_time_s
     names, table = angles_table(body, rotations)

@@ -65,6 +65,30 @@ def report_lines(r) -> list[str]:
     return out
 
 
+def _score(args: argparse.Namespace, path: Path) -> int:
+    """A Labanotation score as a take: performed by the body, and how exactly."""
+    import numpy as np
+
+    from .._core import Score
+
+    score = Score.load(path)
+    body = body_of(args)
+    p = score.perform(body, untangle=args.untangle)
+    errors = np.array([c["error_deg"] for c in p["checks"]])
+    n = len(p["rotations_wxyz"])
+    print(f"{path}: a Labanotation score, {len(score.movements())} symbols, {score.duration_s:.2f} s; performed in {n} frames at {1 / p['frame_time_s']:g} fps")
+    if len(errors):
+        print(f"direction symbols: {len(errors)}, {np.mean(errors <= 10):.0%} reached within 10° (median {np.median(errors):.1f}°, most {errors.max():.1f}°)")
+    print(f"frames clamped to the stops: {p['clamped_frames']}; untangled: {p['untangled_frames']}; held back where parts met: {p['held_frames']}")
+    for note in [*score.warnings, *p["notes"]]:
+        print(f"note: {note}")
+    if args.output:
+        refuse_overwrite_of_input(args.output, [str(path)])
+        Motion(body, p["rotations_wxyz"], frame_time_s=p["frame_time_s"], translations=p["translations"]).save(args.output)
+        print(f"wrote {args.output}")
+    return 0
+
+
 def cmd_capture(args: argparse.Namespace) -> int:
     from ..retarget import load_map, map_from_plan, plan_from_match, retarget
     from ..rigs import match_rig
@@ -72,6 +96,10 @@ def cmd_capture(args: argparse.Namespace) -> int:
     path = Path(args.file)
     if path.suffix.lower() == ".c3d":
         return _c3d(path)
+    from ..takes import is_score
+
+    if is_score(path):
+        return _score(args, path)
     anim, capture = load_animation(path, args.asf, args.fps, frames_mismatch_ok=args.frames_mismatch_ok, units=args.units)
     if capture is not None:
         for w in capture.warnings:
@@ -127,7 +155,7 @@ def _write_motion(args: argparse.Namespace, body, r, path: Path) -> None:
 
 def add_parser(sub) -> None:
     cap = sub.add_parser("capture", help="import a motion capture file (BVH, ASF/AMC, C3D): what was found and how it lands on the body")
-    cap.add_argument("file", help="BVH file, C3D file, or AMC file with --asf")
+    cap.add_argument("file", help="BVH file, C3D file, AMC file with --asf, or a Labanotation score (.laban, LabanotationSuite .json)")
     cap.add_argument("--asf", metavar="FILE", help="the ASF skeleton of an AMC motion")
     cap.add_argument("--fps", type=float, default=120.0, help="AMC frame rate (not stored in the file; CMU: 120)")
     cap.add_argument("--frames-mismatch-ok", action="store_true", help="accept a Frames: count that disagrees with the data (warn)")

@@ -15,7 +15,9 @@ def _input_kind(path: str) -> str:
     """'pose' or 'motion', from the file's format field (a BVH or AMC capture is a motion)."""
     import json
 
-    if Path(path).suffix.lower() in (".bvh", ".amc"):
+    from ..takes import is_score
+
+    if Path(path).suffix.lower() in (".bvh", ".amc") or is_score(path):
         return "motion"
     try:
         with open(path, encoding="utf-8") as f:
@@ -53,7 +55,9 @@ def cmd_contacts(args: argparse.Namespace) -> int:
     if args.other:
         raise UsageError("--other takes poses; contacts between two motions are not supported yet")
     pairs = [tuple(assignment(p.replace(",", "=", 1), "--closest")) for p in args.closest]
-    if Path(args.input).suffix.lower() in (".bvh", ".amc"):  # a capture, on the body (takes.on_body)
+    from ..takes import is_score
+
+    if Path(args.input).suffix.lower() in (".bvh", ".amc") or is_score(args.input):  # a capture or a score, on the body (takes.on_body)
         take = take_of(args, Path(args.input))
         if take.note:
             print(take.note, file=sys.stderr)

@@ -46,7 +46,9 @@ def scene_of(
         from ..scenes import SAMPLE_COCKPIT
 
         env = Environment.load(SAMPLE_COCKPIT if str(env) == "sample-cockpit" else env)
-    return ViewScene(takes, environment=env, spacing_m=spacing_m)
+    scores = [t.score for t in takes if t.score is not None]
+    # a performed score is drawn beside the figures (the first, if several)
+    return ViewScene(takes, environment=env, spacing_m=spacing_m, score_svg=scores[0].svg() if scores else None)
 
 
 def view(*motions, host: str = "127.0.0.1", port: int = 0, open_browser: bool = True, **options) -> ViewServer:

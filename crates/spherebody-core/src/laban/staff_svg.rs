@@ -113,7 +113,8 @@ pub fn staff_svg(score: &Score) -> String {
             let _ = writeln!(s, r##"<line x1="{x0:.1}" y1="{:.1}" x2="{x1:.1}" y2="{:.1}" stroke="black" stroke-width="2"/>"##, y - 3.0, y - 3.0);
         }
         if m >= 1 && (m as f64) * bpm < total_beats {
-            let _ = writeln!(s, r##"<text x="{:.1}" y="{:.1}" text-anchor="end">{m}</text>"##, x0 - 4.0, y - 4.0);
+            // measure numbers at the staff's left edge, clear of the columns
+            let _ = writeln!(s, r##"<text x="4" y="{:.1}" fill="#555">{m}</text>"##, y - 4.0);
         }
     }
     for &c in &columns {
