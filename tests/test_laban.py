@@ -222,3 +222,17 @@ def test_a_score_is_a_take_for_every_command(tmp_path):
     motion = tmp_path / "clap.json"
     assert run("laban", CLAP, "-o", motion).returncode == 0
     assert not sb.takes.is_score(motion) and sb.takes.is_score(bad) and sb.takes.is_score(CLAP)
+
+
+def test_a_score_to_video_in_real_time_or_slower(tmp_path):
+    av = pytest.importorskip("av")
+    frames = {}
+    for slow in (1, 2):
+        out = tmp_path / f"clap{slow}.mp4"
+        r = subprocess.run([*CLI, str(CLAP), "-o", str(out), "--slow", str(slow), "--size", "160x120"], capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+        with av.open(str(out)) as f:
+            frames[slow] = sum(1 for _ in f.decode(video=0))
+        assert (tmp_path / f"clap{slow}.contacts.txt").exists()
+    # twice as slow: twice the frames at the same rate (interpolated)
+    assert frames[2] == pytest.approx(2 * frames[1], abs=2) and frames[1] == 151
