@@ -1,6 +1,9 @@
 //! Labanotation (seed §6, the paper's first application): scores read and written in the
 //! two formats in use, MAE's XML and Microsoft's LabanotationSuite JSON, through one score
-//! model ([`score::Score`]).
+//! model ([`score::Score`]); performed by a body as the paper planned (`concepts`: the
+//! primitive movement concepts, `processors`: one per part, `perform`: the monitor);
+//! movement read back as a score (`transcribe`, with `observe` the shared reading of where
+//! parts point); the staff drawn (`staff_svg`).
 
 pub mod concepts;
 pub mod mae_xml;
