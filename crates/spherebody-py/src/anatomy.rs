@@ -62,6 +62,15 @@ pub fn rotations_arg(model: &BodyModel, a: &PyArrayLikeDyn<'_, f64, AllowTypeCha
     Ok((q, n, single))
 }
 
+/// Root translations (N, J, 3) for `n` frames from an optional array, checked; empty when
+/// none is given.
+pub fn translations_arg(model: &BodyModel, a: Option<&PyArrayLikeDyn<'_, f64, AllowTypeChange>>, n: usize) -> PyResult<Vec<glam::DVec3>> {
+    match a {
+        None => Ok(Vec::new()),
+        Some(a) => Ok(f64_data(a, "translations", &[Some(n), Some(model.n_joints()), Some(3)])?.0.chunks_exact(3).map(|c| glam::DVec3::new(c[0], c[1], c[2])).collect()),
+    }
+}
+
 /// `Body.angles_to_rotations`: angles (N, J, 3) or (J, 3) radians to rotations.
 pub fn rotations_from<'py>(py: Python<'py>, model: &BodyModel, angles: &PyArrayLikeDyn<'py, f64, AllowTypeChange>) -> PyResult<Bound<'py, PyAny>> {
     let nj = model.n_joints();
@@ -151,10 +160,7 @@ pub fn untangle<'py>(
     if single {
         return Err(arg_err("rotations_wxyz: expected (N, J, 4) frames"));
     }
-    let t: Vec<glam::DVec3> = match translations {
-        None => Vec::new(),
-        Some(a) => f64_data(a, "translations", &[Some(n), Some(nj), Some(3)])?.0.chunks_exact(3).map(|c| glam::DVec3::new(c[0], c[1], c[2])).collect(),
-    };
+    let t = translations_arg(model, translations, n)?;
     if !(margin_m.is_finite() && (0.0..0.05).contains(&margin_m)) {
         return Err(arg_err(format!("margin_m {margin_m}: expected 0 to 0.05 m")));
     }

@@ -8,7 +8,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use spherebody_core::error::Error;
 use spherebody_core::io::files::write_atomic;
-use crate::anatomy::rotations_arg;
+use crate::anatomy::{rotations_arg, translations_arg};
 use crate::convert::f64_data;
 use glam::DVec3;
 use numpy::{AllowTypeChange, PyArrayLikeDyn};
@@ -16,7 +16,7 @@ use spherebody_core::laban::perform::{perform, PerformOptions};
 use spherebody_core::laban::staff_svg::staff_svg;
 use spherebody_core::laban::transcribe::{agreement, transcribe as transcribe_motion, TranscribeOptions};
 use spherebody_core::laban::concepts::{direction_vector as concept_vector, Piece};
-use spherebody_core::laban::observe::{nearest, Parts, Posed};
+use spherebody_core::laban::observe::{nearest, Parts, Poser};
 use spherebody_core::laban::score::{Horizontal, Level, Side, Symbol};
 use spherebody_core::laban::{self, Format, Score};
 use std::path::PathBuf;
@@ -244,11 +244,7 @@ pub fn transcribe<'py>(
 ) -> PyResult<(PyScore, Vec<f64>)> {
     let model = body.model.clone();
     let (q, n, _) = rotations_arg(&model, &rotations_wxyz)?;
-    let nj = model.n_joints();
-    let t: Vec<DVec3> = match &translations {
-        None => Vec::new(),
-        Some(a) => f64_data(a, "translations", &[Some(n), Some(nj), Some(3)])?.0.chunks_exact(3).map(|c| DVec3::new(c[0], c[1], c[2])).collect(),
-    };
+    let t = translations_arg(&model, translations.as_ref(), n)?;
     let mut opts = like.map_or_else(|| TranscribeOptions::gesture(title), |s| TranscribeOptions::like(&s.score));
     opts.title = title.to_string();
     if let Some(k) = keyframes {
@@ -282,10 +278,7 @@ pub fn part_directions<'py>(
     let model = body.model.clone();
     let (q, n, _) = rotations_arg(&model, &rotations_wxyz)?;
     let nj = model.n_joints();
-    let t: Vec<DVec3> = match &translations {
-        None => Vec::new(),
-        Some(a) => f64_data(a, "translations", &[Some(n), Some(nj), Some(3)])?.0.chunks_exact(3).map(|c| DVec3::new(c[0], c[1], c[2])).collect(),
-    };
+    let t = translations_arg(&model, translations.as_ref(), n)?;
     let mut wanted = Vec::new();
     for (part, side) in &parts {
         let piece = piece_named(part)?;
@@ -301,14 +294,17 @@ pub fn part_directions<'py>(
         wanted.push((piece, side));
     }
     let observed = Parts::new(&model).py_err()?;
-    let out: Vec<f64> = py.detach(|| {
-        (0..n)
-            .flat_map(|f| {
-                let posed = Posed::new(&model, &q[f * nj..(f + 1) * nj], if t.is_empty() { DVec3::ZERO } else { t[f * nj] });
-                wanted.iter().flat_map(|&(p, s)| observed.direction(&model, &posed, p, s).to_array()).collect::<Vec<_>>()
-            })
-            .collect()
-    });
+    let mut poser = Poser::new(&model).py_err()?;
+    let out: Vec<f64> = py
+        .detach(|| -> spherebody_core::error::Result<Vec<f64>> {
+            let mut out = Vec::with_capacity(n * wanted.len() * 3);
+            for f in 0..n {
+                let posed = poser.pose(&model, &q[f * nj..(f + 1) * nj], if t.is_empty() { DVec3::ZERO } else { t[f * nj] })?;
+                out.extend(wanted.iter().flat_map(|&(p, s)| observed.direction(&model, &posed, p, s).to_array()));
+            }
+            Ok(out)
+        })
+        .py_err()?;
     array(py, out, &[n, wanted.len(), 3])
 }
 

@@ -35,10 +35,10 @@ def _perform(args, score, out: Path) -> None:
         Motion(take.body, take.rotations_wxyz, frame_time_s=take.frame_time_s, translations=take.translations).save(out)
         print(f"wrote {out}: {len(take.rotations_wxyz)} frames at {1 / take.frame_time_s:g} fps (spherebody.motion)")
     elif suffix in (".html", ".htm"):
+        from ..viewer import scene_of
         from ..viewer.page import standalone_html
-        from ..viewer.scene import ViewScene
 
-        scene = ViewScene([take], score_svg=score.svg())
+        scene = scene_of([take])  # a performed take carries its score: the staff is drawn beside it
         write_atomic(out, standalone_html(scene.encode()))
         print(f"wrote {out}: the figure beside its score, {scene.n_frames} frames; open it in a browser")
     else:

@@ -9,6 +9,8 @@ use super::processors::{Head, Limb};
 use super::score::{Horizontal, Level, Side, HORIZONTALS};
 use crate::error::Result;
 use crate::model::BodyModel;
+use crate::pose::Pose;
+use crate::State;
 use glam::{DQuat, DVec3};
 
 /// The parts of a default-style body that scores move.
@@ -64,25 +66,29 @@ pub struct Posed {
     pub body: DQuat,
 }
 
-impl Posed {
+/// Poses frames with the body's own forward kinematics (`kinematics::State`, at the
+/// coarsest level: only the segments' frames are read).
+pub struct Poser {
+    state: State,
+    pose: Pose,
+}
+
+impl Poser {
+    pub fn new(model: &BodyModel) -> Result<Poser> {
+        Ok(Poser { state: State::new(model, model.levels.len().saturating_sub(1))?, pose: Pose::rest(model) })
+    }
+
     /// Poses parent-relative rotations `q` (the root's translation `root_t`).
-    pub fn new(model: &BodyModel, q: &[DQuat], root_t: DVec3) -> Posed {
-        let ns = model.segment_names.len();
-        let mut rotation = vec![DQuat::IDENTITY; ns];
-        let mut origin = vec![DVec3::ZERO; ns];
-        let mut centre = vec![DVec3::ZERO; model.n_joints()];
-        for &s in &model.canonical_order {
-            let Some(j) = model.parent_joint[s] else { continue };
-            let p = model.joint_parent[j];
-            let t = if j == 0 { root_t } else { DVec3::ZERO };
-            let c = origin[p] + rotation[p] * (model.joint_in_parent[j] + t);
-            rotation[s] = rotation[p] * q[j];
-            origin[s] = c - rotation[s] * model.joint_in_child[j];
-            centre[j] = c;
-        }
+    pub fn pose(&mut self, model: &BodyModel, q: &[DQuat], root_t: DVec3) -> Result<Posed> {
+        self.pose.rotation.copy_from_slice(q);
+        self.pose.translation[0] = root_t;
+        self.state.update(model, &self.pose, None, false)?;
+        let w = &self.state.world_from_segment;
+        let rotation: Vec<DQuat> = w.iter().map(|m| DQuat::from_mat3(&m.matrix3).normalize()).collect();
+        let centre = (0..model.n_joints()).map(|j| w[model.joint_child[j]].transform_point3(model.joint_in_child[j])).collect();
         let f = rotation[model.joint_child[0]] * DVec3::X;
         let yaw = if f.x.hypot(f.y) > 1e-9 { f.y.atan2(f.x) } else { 0.0 };
-        Posed { rotation, centre, body: DQuat::from_rotation_z(yaw) }
+        Ok(Posed { rotation, centre, body: DQuat::from_rotation_z(yaw) })
     }
 }
 

@@ -23,7 +23,7 @@
 //!    between the part's direction and the symbol's nominal one.
 
 use super::concepts::{concepts, Concept, Piece};
-use super::observe::{Parts, Posed};
+use super::observe::{Parts, Poser};
 use super::score::{Score, Side};
 use crate::collide::stops::clamp_batch;
 use crate::error::{Error, Result};
@@ -335,10 +335,11 @@ pub fn perform(score: &Score, model: &BodyModel, opts: &PerformOptions) -> Resul
         notes.push(format!("{clamped_frames} frames had a joint past its normal range and were clamped into it"));
     }
     let mut checks = Vec::new();
+    let mut poser = Poser::new(model)?;
     for c in &cs {
         let Concept::Point { piece, side, towards, t1, movement, .. } = *c else { continue };
         let i = ((t1 * opts.fps).round() as usize).min(n - 1);
-        let posed = Posed::new(model, &rotations[i * nj..(i + 1) * nj], DVec3::ZERO);
+        let posed = poser.pose(model, &rotations[i * nj..(i + 1) * nj], DVec3::ZERO)?;
         let achieved = parts.direction(model, &posed, piece, side);
         checks.push(SymbolCheck {
             movement,

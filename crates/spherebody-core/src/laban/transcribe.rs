@@ -18,7 +18,7 @@
 //! half a beat of each other read as one, every part written at each.
 
 use super::concepts::{piece_of, Piece};
-use super::observe::{nearest, Parts, Posed};
+use super::observe::{nearest, Parts, Posed, Poser};
 use super::score::*;
 use crate::error::{Error, Result};
 use crate::model::BodyModel;
@@ -179,9 +179,10 @@ pub fn transcribe(model: &BodyModel, rotations: &[DQuat], translations: &[DVec3]
             _ => return Err(Error::value(format!("transcribe: column {}: the {} is not a part transcription reads", c.index, c.part.describe()))),
         }
     }
+    let mut poser = Poser::new(model)?;
     let posed: Vec<Posed> = (0..n)
-        .map(|f| Posed::new(model, &rotations[f * nj..(f + 1) * nj], if translations.is_empty() { DVec3::ZERO } else { translations[f * nj] }))
-        .collect();
+        .map(|f| poser.pose(model, &rotations[f * nj..(f + 1) * nj], if translations.is_empty() { DVec3::ZERO } else { translations[f * nj] }))
+        .collect::<Result<_>>()?;
     let half = ((0.05 / frame_time_s).round() as usize).max(0);
     let dt = frame_time_s;
     let beat = opts.beat_duration_s;
