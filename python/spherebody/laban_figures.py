@@ -34,7 +34,7 @@ def performers(score_path: str | Path, takes: list[str | Path], body: Body | Non
     parts = sorted({(c["part"], c["side"]) for c in checks}, key=str)
     beat = score.beat_duration_s
     nominal, generated, nominal_class, classes, settle, agree = [], [], [], [], [], []
-    written = {(m["index"] if "index" in m else i): (m["horizontal"], m["level"]) for i, m in enumerate(score.movements())}
+    written = [(m.get("horizontal"), m.get("level")) for m in score.movements()]  # by movement index
     for path in takes:
         take = on_body(Path(path), body)
         d = part_directions(take.body, take.rotations_wxyz, translations=take.translations, parts=parts)
