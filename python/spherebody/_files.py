@@ -8,6 +8,8 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
+MAX_JSON_DEPTH = 128  # the core's limit (crates/spherebody-core/src/limits.rs), serde_json's own
+
 
 def write_atomic(path: str | os.PathLike[str], data: str | bytes) -> Path:
     target = Path(path)
@@ -35,13 +37,29 @@ def write_atomic(path: str | os.PathLike[str], data: str | bytes) -> Path:
 def read_json(path: str | os.PathLike[str]) -> Any:
     """A JSON file's value; a file that cannot be read is a FileError, bad JSON a ParseError
     naming file:line:column."""
-    import json
-
-    from ._core import FileError, ParseError
+    from ._core import FileError
 
     try:
-        return json.loads(Path(path).read_text(encoding="utf-8"))
-    except json.JSONDecodeError as e:
-        raise ParseError(f"{path}:{e.lineno}:{e.colno}: {e.msg}") from None
+        return loads_json(Path(path).read_bytes(), str(path))
     except OSError as e:
         raise FileError(f"{path}: {e.strerror}") from None
+
+
+def loads_json(data: bytes | str, origin: str) -> Any:
+    """JSON text's value; bad JSON, bytes that are not UTF-8 and nesting deeper than the core
+    accepts (``MAX_JSON_DEPTH``, serde_json's limit) are each a ParseError naming ``origin``."""
+    import json
+
+    from ._core import ParseError
+
+    try:
+        text = data.decode("utf-8") if isinstance(data, bytes) else data
+    except UnicodeDecodeError as e:
+        line = data[: e.start].count(b"\n") + 1
+        raise ParseError(f"{origin}:{line}: not UTF-8 text (byte {e.start} is 0x{data[e.start]:02x})") from None
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as e:
+        raise ParseError(f"{origin}:{e.lineno}:{e.colno}: not JSON: {e.msg}") from None
+    except RecursionError:
+        raise ParseError(f"{origin}: nested more than {MAX_JSON_DEPTH} levels deep") from None

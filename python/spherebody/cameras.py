@@ -31,6 +31,16 @@ def _numbers(doc: dict, key: str, shape: tuple[int, ...], origin: str) -> np.nda
     return a
 
 
+def _optional_number(doc: dict, key: str, origin: str) -> float | None:
+    """``doc[key]`` as a float when given, None when absent; anything but a number is an error."""
+    v = doc.get(key)
+    if v is None:
+        return None
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise ParseError(f"{origin}: {key}: expected a number, got {type(v).__name__} {str(v)[:40]!r}")
+    return float(v)
+
+
 def camera_from_dict(doc: Any, width: int, height: int, origin: str = "camera") -> Camera:
     if not isinstance(doc, dict) or doc.get("format") != "spherebody.camera" or doc.get("version") != 1:
         raise ParseError(f'{origin}: expected an object with "format": "spherebody.camera", "version": 1')
@@ -42,7 +52,7 @@ def camera_from_dict(doc: Any, width: int, height: int, origin: str = "camera") 
             eye = _numbers(la, "eye", (3,), f"{origin}: look_at")
             target = _numbers(la, "target", (3,), f"{origin}: look_at")
             up = _numbers(la, "up", (3,), f"{origin}: look_at") if "up" in la else np.array([0.0, 0.0, 1.0])
-            fov, ortho = doc.get("fov_deg"), doc.get("ortho_height_m")
+            fov, ortho = _optional_number(doc, "fov_deg", origin), _optional_number(doc, "ortho_height_m", origin)
             if (fov is None) == (ortho is None):
                 raise ParseError(f"{origin}: give one of fov_deg or ortho_height_m")
             return Camera.look_at(tuple(eye), tuple(target), up=tuple(up), width=width, height=height, fov_deg=fov, ortho_height_m=ortho)
@@ -54,7 +64,7 @@ def camera_from_dict(doc: Any, width: int, height: int, origin: str = "camera") 
                 k = _numbers(doc, "intrinsics", (3, 3), origin)
             r = _numbers(doc, "rotation", (3, 3), origin)
             t = _numbers(doc, "translation", (3,), origin)
-            return Camera.from_matrices(k, r.tolist(), tuple(t), width=width, height=height, ortho_scale=doc.get("ortho_scale"))
+            return Camera.from_matrices(k, r.tolist(), tuple(t), width=width, height=height, ortho_scale=_optional_number(doc, "ortho_scale", origin))
         if "correspondences" in doc:
             cor = doc["correspondences"]
             if not isinstance(cor, dict) or not isinstance(cor.get("world"), list):

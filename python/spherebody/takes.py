@@ -10,7 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ._core import Animation, Body, Capture, Motion, Pose
+from ._core import Animation, Body, Capture, Error, Motion, Pose
+from ._files import read_json
 
 # Metres per BVH unit for --units (CMU's ASF unit is 0.0254 / 0.45 m; GUIDE §6).
 UNITS = {"m": 1.0, "cm": 0.01, "mm": 0.001, "in": 0.0254, "cmu": 0.0254 / 0.45}
@@ -62,17 +63,14 @@ def is_score(path: str | Path) -> bool:
     """Whether `path` is a Labanotation score: MAE XML (.laban, .xml), or a JSON file that is
     a LabanotationSuite gesture (one entry of keyframes Position0, …) rather than a
     ``spherebody.motion``."""
-    import json
-
     path = Path(path)
     if path.suffix.lower() in SCORE_SUFFIXES:
         return True
     if path.suffix.lower() != ".json":
         return False
     try:
-        with open(path, encoding="utf-8") as f:
-            head = json.load(f)
-    except (OSError, ValueError):
+        head = read_json(path)
+    except Error:
         return False  # the motion reader says what is wrong
     if not isinstance(head, dict) or "format" in head or len(head) != 1:
         return False

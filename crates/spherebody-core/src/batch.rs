@@ -221,7 +221,7 @@ pub fn forward_batch(
         return work();
     }
     rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
+        .num_threads(crate::limits::capped_threads(threads))
         .build()
         .map_err(|e| Error::value(format!("cannot start {threads} threads: {e}")))?
         .install(work)

@@ -12,6 +12,7 @@ pub mod decompose;
 pub mod error;
 pub mod io;
 pub mod kinematics;
+pub mod limits;
 pub mod laban;
 pub mod model;
 pub mod naming;

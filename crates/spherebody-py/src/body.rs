@@ -450,8 +450,8 @@ impl PyBody {
         let out_t = out_array(py, out_t, &[n, sr, 4, 4], "transforms")?;
         let out_s = out_array(py, out_s, &[n, kr, 4], "spheres")?;
         {
-            let mut wt = out_t.readwrite();
-            let mut ws = out_s.readwrite();
+            let mut wt = out_t.try_readwrite().map_err(|e| arg_err(format!("out transforms: not writeable ({e})")))?;
+            let mut ws = out_s.try_readwrite().map_err(|e| arg_err(format!("out spheres: not writeable ({e})")))?;
             let t_slice = wt.as_slice_mut().map_err(|e| arg_err(e.to_string()))?;
             let s_slice = ws.as_slice_mut().map_err(|e| arg_err(e.to_string()))?;
             let input = frames.input();

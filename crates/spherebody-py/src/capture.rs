@@ -252,3 +252,20 @@ impl PyAnimation {
         format!("Animation({} joints, {} frames at {:.6} s, {} m per unit)", self.anim.n_joints(), self.anim.n_frames, self.anim.frame_time_s, self.anim.metres_per_unit)
     }
 }
+
+/// Checks a C3D file's header and parameter section before a reader trusts them (see
+/// `spherebody_core::capture::c3d_check`): a dict of processor, points, frames_declared,
+/// frames_present, rate_hz, parameters, or a `ParseError` naming the byte.
+#[pyfunction]
+#[pyo3(signature = (data, origin = "<c3d>"))]
+pub fn check_c3d<'py>(py: Python<'py>, data: &[u8], origin: &str) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+    let s = spherebody_core::capture::c3d_check::check_c3d(data, origin).py_err()?;
+    let d = pyo3::types::PyDict::new(py);
+    d.set_item("processor", s.processor)?;
+    d.set_item("points", s.points)?;
+    d.set_item("frames_declared", s.frames_declared)?;
+    d.set_item("frames_present", s.frames_present)?;
+    d.set_item("rate_hz", s.rate_hz)?;
+    d.set_item("parameters", s.parameters)?;
+    Ok(d)
+}

@@ -14,9 +14,11 @@ pub fn f64_data<'a>(a: &'a PyArrayLikeDyn<'_, f64, AllowTypeChange>, name: &str,
         let w: Vec<String> = want.iter().map(|w| w.map_or("N".to_string(), |v| v.to_string())).collect();
         return Err(arg_err(format!("{name} has shape {shape:?}; expected ({})", w.join(", "))));
     }
+    // `as_slice` also accepts Fortran-contiguous memory, which is not in C order: only a
+    // C-contiguous array is borrowed, any other is copied in logical (C) order.
     let data = match a.as_slice() {
-        Ok(s) => Cow::Borrowed(s),
-        Err(_) => Cow::Owned(a.as_array().iter().copied().collect()),
+        Ok(s) if a.is_c_contiguous() => Cow::Borrowed(s),
+        _ => Cow::Owned(a.as_array().iter().copied().collect()),
     };
     Ok((data, shape))
 }

@@ -31,6 +31,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<motion::PyMotion>()?;
     m.add_class::<capture::PyCapture>()?;
     m.add_class::<capture::PyAnimation>()?;
+    m.add_function(wrap_pyfunction!(capture::check_c3d, m)?)?;
     m.add_class::<laban::PyScore>()?;
     m.add_function(wrap_pyfunction!(laban::transcribe, m)?)?;
     m.add_function(wrap_pyfunction!(laban::part_directions, m)?)?;

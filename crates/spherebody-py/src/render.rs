@@ -127,7 +127,7 @@ fn draw<'py>(py: Python<'py>, r: &mut Renderer, g: &Gathered, cam: &PyCamera, mo
                 return Err(arg_err(format!("out must be a C-contiguous uint8 array of shape {shape:?}, got {:?}", a.shape())));
             }
             {
-                let mut w = a.readwrite();
+                let mut w = a.try_readwrite().map_err(|e| arg_err(format!("out: not writeable ({e})")))?;
                 let buf = w.as_slice_mut().map_err(|_| arg_err("out must be contiguous"))?;
                 py.detach(|| r.render_into(&cam, &g.scene(), mode, &g.style, buf)).py_err()?;
             }

@@ -54,3 +54,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         message = str(e).replace("\n", " ")
         print(f"spherebody: error: {message}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print("spherebody: interrupted", file=sys.stderr)
+        return 130
+    except MemoryError:
+        print("spherebody: error: out of memory", file=sys.stderr)
+        return 2
+    except BaseException as e:
+        # A Rust panic (pyo3's PanicException derives from BaseException) or a Python bug:
+        # still one line, and a status that says it is ours, not the input's.
+        if type(e).__name__ != "PanicException":
+            raise
+        print(f"spherebody: internal error (please report it with the input): {str(e).splitlines()[0] if str(e) else 'panic'}", file=sys.stderr)
+        return 70

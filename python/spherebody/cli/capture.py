@@ -95,6 +95,8 @@ def cmd_capture(args: argparse.Namespace) -> int:
 
     path = Path(args.file)
     if path.suffix.lower() == ".c3d":
+        if args.output or args.write_map:
+            raise UsageError(f"{path}: a C3D file holds marker trajectories, not a skeleton's joint angles, so there is no motion to write with -o or --write-map (draw the markers over a take with 'animate --markers')")
         return _c3d(path)
     from ..takes import is_score
 

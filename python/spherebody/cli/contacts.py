@@ -13,19 +13,12 @@ from .common import add_env_option, add_take_options, assignment, body_of, emit,
 
 def _input_kind(path: str) -> str:
     """'pose' or 'motion', from the file's format field (a BVH or AMC capture is a motion)."""
-    import json
-
+    from .._files import read_json
     from ..takes import is_score
 
     if Path(path).suffix.lower() in (".bvh", ".amc") or is_score(path):
         return "motion"
-    try:
-        with open(path, encoding="utf-8") as f:
-            head = json.load(f)
-    except OSError as e:
-        raise UsageError(f"{path}: cannot read: {e.strerror}") from None
-    except json.JSONDecodeError as e:
-        raise UsageError(f"{path}:{e.lineno}:{e.colno}: not JSON: {e.msg}") from None
+    head = read_json(path)
     kind = head.get("format") if isinstance(head, dict) else None
     if kind == "spherebody.pose":
         return "pose"

@@ -2,7 +2,10 @@
 core. Bound to 127.0.0.1 on a free port by default; every request must carry the random
 token the printed URL holds (query ``token``, header ``X-Spherebody-Token`` or the cookie the
 page gets), and a Host of this machine (no DNS rebinding). Only the built page's files are
-served; request bodies are capped."""
+served; request bodies are capped. Every error is a JSON reply ``{"error": ...}`` with its
+status; a connection idle for ``IDLE_S`` (a half-sent request included) is closed; at most
+``MAX_CONNECTIONS`` are served at once (more get 503); a video renders outside the scene's
+lock, from a copy of what it draws."""
 
 from __future__ import annotations
 
@@ -17,11 +20,15 @@ from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
 from urllib.parse import parse_qs, unquote, urlsplit
 
+from .._core import Error
+from .._files import loads_json
 from .page import index_html, page_dir
 from .scene import ViewScene
 
 MAX_BODY = 64 * 1024  # bytes of JSON a request may send
 MAX_VIDEO_PIXELS = 1920 * 1080
+MAX_CONNECTIONS = 32  # connections served at once; more are answered 503 and closed
+IDLE_S = 10.0  # seconds a connection may wait between bytes of a request, or between requests
 COOKIE = "spherebody_token"
 _TYPES = {".js": "text/javascript; charset=utf-8", ".css": "text/css; charset=utf-8", ".html": "text/html; charset=utf-8", ".png": "image/png", ".svg": "image/svg+xml"}
 
@@ -35,12 +42,13 @@ class Refused(Exception):
 class ViewServer:
     """Serves `scene` until `close()`; `url` opens the page."""
 
-    def __init__(self, scene: ViewScene, *, host: str = "127.0.0.1", port: int = 0, token: str | None = None):
+    def __init__(self, scene: ViewScene, *, host: str = "127.0.0.1", port: int = 0, token: str | None = None,
+                 idle_s: float = IDLE_S, max_connections: int = MAX_CONNECTIONS):
         self.scene = scene
         self.token = token or secrets.token_urlsafe(24)
         self.lock = threading.Lock()  # one change of the scene at a time
-        handler = type("Handler", (_Handler,), {"server_state": self})
-        self.httpd = ThreadingHTTPServer((host, port), handler)
+        handler = type("Handler", (_Handler,), {"server_state": self, "timeout": idle_s})
+        self.httpd = _BoundedServer((host, port), handler, max_connections=max_connections)
         self.httpd.daemon_threads = True
         self.host, self.port = self.httpd.server_address[:2]
         self.thread: threading.Thread | None = None
@@ -69,9 +77,42 @@ class ViewServer:
         self.close()
 
 
+class _BoundedServer(ThreadingHTTPServer):
+    """A thread per connection, at most MAX_CONNECTIONS of them; one more is told 503."""
+
+    def __init__(self, *args, max_connections: int = MAX_CONNECTIONS, **kwargs):
+        self.slots = threading.BoundedSemaphore(max_connections)
+        self.max_connections = max_connections
+        super().__init__(*args, **kwargs)
+
+    def process_request(self, request, client_address):
+        if not self.slots.acquire(blocking=False):
+            try:
+                body = json.dumps({"error": f"busy: more than {self.max_connections} connections"}).encode()
+                request.settimeout(1.0)
+                request.sendall(b"HTTP/1.1 503 Service Unavailable\r\nContent-Type: application/json\r\nConnection: close\r\n"
+                                + f"Content-Length: {len(body)}\r\n\r\n".encode() + body)
+            except OSError:
+                pass
+            self.shutdown_request(request)
+            return
+        try:
+            super().process_request(request, client_address)
+        except BaseException:
+            self.slots.release()
+            raise
+
+    def process_request_thread(self, request, client_address):
+        try:
+            super().process_request_thread(request, client_address)
+        finally:
+            self.slots.release()
+
+
 class _Handler(BaseHTTPRequestHandler):
     server_state: ViewServer
     protocol_version = "HTTP/1.1"
+    timeout = IDLE_S  # socket timeout: idle and half-sent requests end here
 
     def log_message(self, format, *args):  # quiet: the CLI prints the URL, not each request
         pass
@@ -109,10 +150,9 @@ class _Handler(BaseHTTPRequestHandler):
         if length < 0:
             raise Refused(HTTPStatus.BAD_REQUEST, "Content-Length: expected a number >= 0")
         raw = self.rfile.read(length)
-        try:
-            body = json.loads(raw or b"{}")
-        except (json.JSONDecodeError, UnicodeDecodeError) as e:
-            raise Refused(HTTPStatus.BAD_REQUEST, f"request body: not JSON: {e}") from None
+        if len(raw) < length:
+            raise Refused(HTTPStatus.BAD_REQUEST, f"request body: {len(raw)} of the {length} bytes announced")
+        body = loads_json(raw or b"{}", "request body")
         if not isinstance(body, dict):
             raise Refused(HTTPStatus.BAD_REQUEST, "request body: expected a JSON object")
         return body
@@ -139,12 +179,12 @@ class _Handler(BaseHTTPRequestHandler):
             fn()
         except Refused as e:
             self._error(e.status, str(e))
-        except (ValueError, KeyError, TypeError) as e:
-            self._error(HTTPStatus.BAD_REQUEST, str(e))
-        except FileNotFoundError as e:  # the page was not built
-            self._error(HTTPStatus.INTERNAL_SERVER_ERROR, str(e))
-        except (BrokenPipeError, ConnectionResetError):
-            pass
+        except (BrokenPipeError, ConnectionResetError, TimeoutError):
+            self.close_connection = True
+        except (Error, ValueError, KeyError, TypeError, OverflowError, RecursionError) as e:
+            self._error(HTTPStatus.BAD_REQUEST, str(e).splitlines()[0] if str(e) else type(e).__name__)
+        except Exception as e:  # a bug of ours (or the page not built): still a reply
+            self._error(HTTPStatus.INTERNAL_SERVER_ERROR, f"{type(e).__name__}: {e}")
 
     def do_GET(self):
         self._run(self._get)
@@ -199,18 +239,19 @@ class _Handler(BaseHTTPRequestHandler):
                 angles = scene.joint_angles(body.get("body", 0), body.get("frame", 0), body.get("joint", ""))
                 return self._send(HTTPStatus.OK, json.dumps(angles).encode(), "application/json")
             elif path == "/api/video":
-                return self._video(body)
+                job = self._video_job(body)
             else:
                 raise Refused(HTTPStatus.NOT_FOUND, f"{path}: not found")
+        if path == "/api/video":
+            return self._video(job)  # outside the lock: the scene may change meanwhile
         self._send(HTTPStatus.OK, data, "application/octet-stream")
 
-    def _video(self, body: dict) -> None:
-        """The current view as H.264, through the animate path (``render_video``)."""
+    def _video_job(self, body: dict) -> dict:
+        """What a video of the current view draws, checked and copied under the scene's lock."""
         from .._core import Camera
-        from ..animate import render_video
 
         scene = self.server_state.scene
-        width, height = int(body.get("width", 640)), int(body.get("height", 480))
+        width, height = _integer(body, "width", 640), _integer(body, "height", 480)
         if not (2 <= width and 2 <= height and width * height <= MAX_VIDEO_PIXELS):
             raise ValueError(f"video size {width}x{height}: expected at most {MAX_VIDEO_PIXELS} pixels")
         width, height = width // 2 * 2, height // 2 * 2
@@ -222,11 +263,28 @@ class _Handler(BaseHTTPRequestHandler):
             fov_deg=cam.get("fov_deg"), ortho_height_m=cam.get("ortho_height_m"),
         )
         b = scene._body(body.get("body", 0))
+        return {
+            "body": b.take.body, "rotations": b.rotations.copy(), "frame_time_s": scene.frame_time_s, "camera": camera,
+            "translations": None if b.translations is None else b.translations.copy(), "mode": str(body.get("mode", "shaded")),
+            "environment": scene.environment, "template": scene._template(b),
+        }
+
+    def _video(self, job: dict) -> None:
+        """The current view as H.264, through the animate path (``render_video``)."""
+        from ..animate import render_video
+
         with tempfile.TemporaryDirectory() as tmp:
             out = Path(tmp) / "view.mp4"
             render_video(
-                b.take.body, b.rotations, scene.frame_time_s, out, translations=b.translations, camera=camera,
-                mode=str(body.get("mode", "shaded")), environment=scene.environment, progress=False, template=scene._template(b),
+                job["body"], job["rotations"], job["frame_time_s"], out, translations=job["translations"], camera=job["camera"],
+                mode=job["mode"], environment=job["environment"], progress=False, template=job["template"],
             )
             data = out.read_bytes()
         self._send(HTTPStatus.OK, data, "video/mp4", {"Content-Disposition": 'attachment; filename="spherebody.mp4"'})
+
+
+def _integer(body: dict, key: str, default: int) -> int:
+    v = body.get(key, default)
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or v != v or abs(v) > 1 << 30:
+        raise ValueError(f"{key}: expected a number of pixels, got {str(v)[:40]}")
+    return int(v)

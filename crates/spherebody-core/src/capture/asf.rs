@@ -93,8 +93,10 @@ fn vec3(c: &Cursor, rest: &str, what: &str) -> Result<DVec3> {
 
 fn dof_token(c: &Cursor, t: &str) -> Result<(usize, bool)> {
     let t = t.to_ascii_lowercase();
-    let (kind, axis) = t.split_at(t.len().saturating_sub(1));
-    let a = axis.chars().next().and_then(axis_of).ok_or_else(|| c.err(format!("dof '{t}': expected rx, ry, rz, tx, ty, tz (or l)")))?;
+    let mut chars = t.chars();
+    let last = chars.next_back();
+    let kind = chars.as_str();
+    let a = last.and_then(axis_of).ok_or_else(|| c.err(format!("dof '{t}': expected rx, ry, rz, tx, ty, tz (or l)")))?;
     match kind {
         "r" => Ok((a, false)),
         "t" => Ok((a, true)),
@@ -150,6 +152,9 @@ pub fn parse_asf(text: &str, origin: &str) -> Result<AsfSkeleton> {
             ":bonedata" => {
                 while let Some(l) = c.next() {
                     if l.eq_ignore_ascii_case("begin") {
+                        if sk.bones.len() > crate::limits::MAX_JOINTS {
+                            return Err(c.err(format!("more than {} bones; at most that many are accepted", crate::limits::MAX_JOINTS)));
+                        }
                         sk.bones.push(bone(&mut c, sk.degrees)?);
                         sk.parent.push(None);
                     } else if l.starts_with(':') {
@@ -292,6 +297,9 @@ pub fn parse_amc(sk: &AsfSkeleton, text: &str, origin: &str, frame_time_s: f64) 
         if l.bytes().all(|b| b.is_ascii_digit()) {
             if in_frame {
                 finish(&mut anim, &mut seen, &c)?;
+            }
+            if anim.n_frames >= crate::limits::MAX_FRAMES {
+                return Err(c.err(format!("more than {} frames; at most that many are accepted", crate::limits::MAX_FRAMES)));
             }
             in_frame = true;
             let identity = (0..nb).map(|b| (DQuat::IDENTITY, anim.offset[b]));

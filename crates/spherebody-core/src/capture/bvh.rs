@@ -95,6 +95,9 @@ pub fn parse_bvh(text: &str, origin: &str, options: BvhOptions) -> Result<Captur
                 if name.is_empty() {
                     return Err(lines.err(format!("{k} without a name")));
                 }
+                if sk.names.len() == crate::limits::MAX_JOINTS {
+                    return Err(lines.err(format!("more than {} joints; at most that many are accepted", crate::limits::MAX_JOINTS)));
+                }
                 sk.names.push(name.to_string());
                 sk.parent.push(stack.last().copied().flatten());
                 sk.offset.push(DVec3::ZERO);
@@ -172,6 +175,9 @@ pub fn parse_bvh(text: &str, origin: &str, options: BvhOptions) -> Result<Captur
     let mut values: Vec<f64> = Vec::with_capacity(n_channels * (declared.min(1 << 16) as usize));
     let mut n_frames = 0usize;
     while let Some(line) = lines.next() {
+        if n_frames == crate::limits::MAX_FRAMES && !line.trim().is_empty() {
+            return Err(lines.err(format!("more than {} frames; at most that many are accepted", crate::limits::MAX_FRAMES)));
+        }
         let before = values.len();
         for tok in line.split_ascii_whitespace() {
             match tok.parse::<f64>() {

@@ -6,6 +6,7 @@
 pub mod animation;
 pub mod asf;
 pub mod bvh;
+pub mod c3d_check;
 pub mod skeleton_body;
 
 use glam::{DMat3, DVec3};

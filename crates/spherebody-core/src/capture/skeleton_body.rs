@@ -18,6 +18,7 @@ use glam::DVec3;
 
 const RADIUS_OF_LENGTH: f64 = 0.17;
 const RADIUS_RANGE: (f64, f64) = (0.015, 0.09);
+use crate::limits::MAX_BONE_M;
 
 pub fn skeleton_body(anim: &Animation, total_mass_kg: f64) -> Result<BodyModel> {
     let nj = anim.n_joints();
@@ -48,6 +49,11 @@ pub fn skeleton_body(anim: &Animation, total_mass_kg: f64) -> Result<BodyModel> 
     }
     for (j, o) in &anim.end_sites {
         bones[*j].push(*o * m);
+    }
+    for (j, b) in bones.iter().enumerate() {
+        if let Some(long) = b.iter().find(|v| !(v.length() <= MAX_BONE_M)) {
+            return Err(Error::value(format!("joint '{}': a bone {:.3e} m long; the skeleton's spheres are drawn for bones up to {MAX_BONE_M} m (check the file's units)", anim.names[j], long.length())));
+        }
     }
     let radius = |l: f64| (RADIUS_OF_LENGTH * l).clamp(RADIUS_RANGE.0, RADIUS_RANGE.1);
     let mut spheres = Vec::new();

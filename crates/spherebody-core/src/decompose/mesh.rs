@@ -19,6 +19,10 @@ pub struct TriMesh {
 impl TriMesh {
     /// Checks indices and finiteness; `origin` names the source in errors.
     pub fn new(vertices: Vec<DVec3>, triangles: Vec<[u32; 3]>, origin: &str) -> Result<TriMesh> {
+        let most = crate::io::mesh_files::MAX_MESH_ELEMENTS;
+        if vertices.len() > most || triangles.len() > most {
+            return Err(Error::Parse { location: origin.to_string(), message: format!("{} vertices and {} triangles; at most {most} of each are accepted", vertices.len(), triangles.len()) });
+        }
         if let Some(i) = vertices.iter().position(|v| !v.is_finite()) {
             return Err(Error::Parse { location: format!("{origin}: vertex {i}"), message: "expected finite coordinates".into() });
         }

@@ -8,6 +8,7 @@ use crate::error::{Error, Result};
 use crate::io::obj::parse_obj;
 use glam::DVec3;
 use std::path::Path;
+pub use crate::limits::MAX_MESH_ELEMENTS;
 
 /// Reads a mesh by its extension (`.obj`, `.stl`, `.ply`, any case), or lofts the outlines
 /// of a sections file (`.json`, [`crate::io::sections_json`]).
@@ -168,6 +169,24 @@ enum Source<'a> {
 }
 
 impl Source<'_> {
+    /// Where the next value comes from: `file:line` for text, `file: byte N` for binary.
+    fn place(&mut self, origin: &str) -> String {
+        match self {
+            Source::Text(words) => words.peek().map(|(line, _)| format!("{origin}:{line}")).unwrap_or_else(|| origin.to_string()),
+            Source::Binary { at, .. } => format!("{origin}: byte {at}"),
+        }
+    }
+
+    /// Whether `count` instances of `e` can fit in what is left of the file (each takes at
+    /// least one word of text, or its fixed-size scalars and list counts in binary).
+    fn room_for(&self, e: &Element) -> bool {
+        let (left, least) = match self {
+            Source::Text(words) => (words.len(), e.props.len()),
+            Source::Binary { bytes, at, .. } => (bytes.len().saturating_sub(*at), e.props.iter().map(|p| p.list.unwrap_or(p.kind).size()).sum()),
+        };
+        (e.count as u128) * (least as u128) <= left as u128
+    }
+
     fn next(&mut self, kind: Scalar, origin: &str) -> Result<f64> {
         match self {
             Source::Text(words) => {
@@ -233,6 +252,16 @@ pub fn mesh_from_ply(bytes: &[u8], origin: &str) -> Result<TriMesh> {
     let mut vertices = Vec::new();
     let mut triangles = Vec::new();
     for e in &elements {
+        // An element without properties takes no room whatever its count: nothing to read.
+        if e.props.is_empty() {
+            continue;
+        }
+        if !src.room_for(e) {
+            return Err(Error::Parse { location: src.place(origin), message: format!("element '{}' declares {} instances, more than the rest of the file can hold", e.name, e.count) });
+        }
+        if (e.name == "vertex" || e.name == "face") && e.count > MAX_MESH_ELEMENTS {
+            return Err(Error::Parse { location: origin.to_string(), message: format!("element '{}' has {} instances; at most {MAX_MESH_ELEMENTS} are accepted", e.name, e.count) });
+        }
         let xyz: Vec<Option<usize>> = ["x", "y", "z"].iter().map(|c| e.props.iter().position(|p| p.name == *c && p.list.is_none())).collect();
         let faces = e.props.iter().position(|p| p.list.is_some() && (p.name == "vertex_indices" || p.name == "vertex_index"));
         let mut values = vec![0.0; e.props.len()];
@@ -247,12 +276,16 @@ pub fn mesh_from_ply(bytes: &[u8], origin: &str) -> Result<TriMesh> {
                             return Err(Error::Parse { location: origin.to_string(), message: format!("element '{}': list length {n} is not plausible", e.name) });
                         }
                         face.clear();
+                        let place = src.place(origin);
                         for _ in 0..n as usize {
                             face.push(src.next(p.kind, origin)?);
                         }
                         if Some(k) == faces {
-                            if face.len() < 3 || face.iter().any(|&i| i < 0.0) {
-                                return Err(Error::Parse { location: origin.to_string(), message: format!("face {}: expected at least 3 non-negative vertex indices", triangles.len()) });
+                            if face.len() < 3 {
+                                return Err(Error::Parse { location: place, message: format!("face {}: expected at least 3 vertex indices, got {}", triangles.len(), face.len()) });
+                            }
+                            if let Some(bad) = face.iter().find(|&&i| !(i >= 0.0 && i.fract() == 0.0 && i < u32::MAX as f64)) {
+                                return Err(Error::Parse { location: place, message: format!("face {}: vertex index {bad} is not a whole number from 0", triangles.len()) });
                             }
                             let idx: Vec<usize> = face.iter().map(|&i| i as usize).collect();
                             fan(&idx, &mut triangles);
@@ -331,6 +364,8 @@ mod tests {
     #[test]
     fn truncated_and_malformed_files_are_named() {
         let e = mesh_from_ply(b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n1 0\n", "cut.ply").unwrap_err().to_string();
+        assert!(e.starts_with("cut.ply:7") && e.contains("more than the rest of the file"), "{e}");
+        let e = mesh_from_ply(b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0 1 0 0 0 1 0\n3 0 1\n", "cut.ply").unwrap_err().to_string();
         assert!(e.starts_with("cut.ply") && e.contains("ends before"), "{e}");
         let e = mesh_from_stl(b"solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 zero\n", "bad.stl").unwrap_err().to_string();
         assert!(e.starts_with("bad.stl:4"), "{e}");

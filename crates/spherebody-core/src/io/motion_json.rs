@@ -66,6 +66,9 @@ pub fn motion_from_json(text: &str, origin: &str, model: &BodyModel) -> Result<M
         return Err(at(origin, "frame_time_s".into(), format!("expected a positive frame time, got {}", f.frame_time_s)));
     }
     let (nj, ns, n) = (model.n_joints(), model.n_segments(), f.rotations_wxyz.len());
+    if n > crate::limits::MAX_FRAMES {
+        return Err(at(origin, "rotations_wxyz".into(), format!("{n} frames; at most {} are accepted", crate::limits::MAX_FRAMES)));
+    }
     let cols: Vec<usize> = f.joints.iter().enumerate().map(|(i, j)| model.joint_index(j).map_err(|e| at(origin, format!("joints[{i}]"), e))).collect::<Result<_>>()?;
     let mut rot = Vec::with_capacity(n * nj * 4);
     for (i, frame) in f.rotations_wxyz.iter().enumerate() {

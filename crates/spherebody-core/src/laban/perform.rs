@@ -132,7 +132,7 @@ fn smooth(t: f64, t0: f64, t1: f64) -> f64 {
 }
 
 /// The longest score performed (an hour).
-pub const MAX_DURATION_S: f64 = 3600.0;
+pub const MAX_DURATION_S: f64 = crate::limits::MAX_SCORE_S;
 
 /// Tolerated overlap beyond the soft depth after untangling (metres).
 const TOLERANCE_M: f64 = 0.0;

@@ -26,7 +26,10 @@ fn unit_vec(v: DVec3, path: &str) -> Result<DVec3> {
     if (v.length_squared() - 1.0).abs() <= 4.0 * f64::EPSILON {
         return Ok(v);
     }
-    Ok(v.normalize())
+    // Scaled by its largest component first, so huge components (1e308) cannot overflow
+    // the length to infinity and the direction to zero.
+    let w = v / v.abs().max_element();
+    Ok(w / w.length())
 }
 
 fn name_map(names: &[String], what: &str) -> Result<HashMap<String, usize>> {

@@ -156,6 +156,9 @@ pub struct BodyModel {
 impl BodyModel {
     /// Validates a spec and builds the indexed model.
     pub fn from_spec(spec: &ModelSpec) -> Result<BodyModel> {
+        if spec.joints.len() > crate::limits::MAX_JOINTS || spec.segments.len() > crate::limits::MAX_JOINTS + 1 {
+            return Err(Error::model("joints", format!("{} joints and {} segments; at most {} joints are accepted", spec.joints.len(), spec.segments.len(), crate::limits::MAX_JOINTS)));
+        }
         let mut m = build::build(spec)?;
         let twisting: Vec<bool> = m.twist.iter().map(Option::is_some).collect();
         for level in &mut m.levels {

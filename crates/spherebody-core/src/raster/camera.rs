@@ -24,13 +24,21 @@ pub struct Camera {
     pub cy: f64,
 }
 
+/// A picture's size inside [`crate::limits`]: 1 to `MAX_IMAGE_SIDE` pixels each way and at
+/// most `MAX_IMAGE_PIXELS` in all.
+fn check_size(width: usize, height: usize) -> Result<()> {
+    use crate::limits::{MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE};
+    if width == 0 || height == 0 || width > MAX_IMAGE_SIDE || height > MAX_IMAGE_SIDE || width * height > MAX_IMAGE_PIXELS {
+        return Err(Error::value(format!("image size {width}×{height}: expected 1 to {MAX_IMAGE_SIDE} pixels each way and at most {MAX_IMAGE_PIXELS} in all")));
+    }
+    Ok(())
+}
+
 impl Camera {
     /// Looking from `eye` at `target`, `up` up in the image. Perspective with a vertical
     /// field of view, or orthographic showing `ortho_height_m` metres top to bottom.
     pub fn look_at(eye: DVec3, target: DVec3, up: DVec3, width: usize, height: usize, fov_y_rad: Option<f64>, ortho_height_m: Option<f64>) -> Result<Camera> {
-        if width == 0 || height == 0 || width > 16384 || height > 16384 {
-            return Err(Error::value(format!("image size {width}×{height}: expected 1 to 16384 pixels each way")));
-        }
+        check_size(width, height)?;
         let forward = (target - eye).normalize_or_zero();
         let right = forward.cross(up).normalize_or_zero();
         if forward == DVec3::ZERO || right == DVec3::ZERO || !eye.is_finite() || !target.is_finite() {
@@ -55,9 +63,7 @@ impl Camera {
     /// rotation rows and translation of camera_from_world): the form a calibration gives.
     /// `fx = fy = 0` with `ortho_scale` set makes an orthographic camera (pixels per metre).
     pub fn from_matrices(width: usize, height: usize, intrinsics: [f64; 4], rotation: [[f64; 3]; 3], translation: [f64; 3], ortho_scale: Option<f64>) -> Result<Camera> {
-        if width == 0 || height == 0 || width > 16384 || height > 16384 {
-            return Err(Error::value(format!("image size {width}×{height}: expected 1 to 16384 pixels each way")));
-        }
+        check_size(width, height)?;
         let r = DMat3::from_cols_array_2d(&rotation).transpose();
         let orthonormal = (r * r.transpose() - DMat3::IDENTITY).to_cols_array().iter().all(|v| v.abs() < 1e-6) && (r.determinant() - 1.0).abs() < 1e-6;
         if !orthonormal {

@@ -202,7 +202,7 @@ impl Renderer {
     /// A renderer that draws the solid modes' larger pictures as bands on up to `threads`
     /// threads (0: one per core); the bytes are the same.
     pub fn with_threads(threads: usize) -> Renderer {
-        let threads = if threads == 0 { std::thread::available_parallelism().map_or(1, |n| n.get()) } else { threads };
+        let threads = if threads == 0 { std::thread::available_parallelism().map_or(1, |n| n.get()) } else { crate::limits::capped_threads(threads) };
         Renderer { threads, ..Renderer::default() }
     }
 
