@@ -1,5 +1,10 @@
 """Atomic file output for the Python layer: write to a temporary file beside the target,
-then rename, so a failed write never leaves a half file and never touches an input."""
+then rename, so a failed write never leaves a half file and never touches an input.
+
+Temporary names carry the writer's process id (``.NAME.PID.RANDOM.tmp``): one left by a
+process that was killed (``kill -9`` leaves no chance to clean up) is removed by the next
+write beside the same target once that process is gone. Outputs get an ordinary new file's
+mode (0666 less the umask), whichever way they were made."""
 
 from __future__ import annotations
 
@@ -11,25 +16,49 @@ from typing import Any
 MAX_JSON_DEPTH = 128  # the core's limit (crates/spherebody-core/src/limits.rs), serde_json's own
 
 
-def write_atomic(path: str | os.PathLike[str], data: str | bytes) -> Path:
-    target = Path(path)
+def temp_beside(target: Path, suffix: str = ".tmp") -> Path:
+    """A new empty file beside ``target`` to write and then ``os.replace`` onto it, with the
+    mode an ordinary new file gets; stale ones of dead writers are removed first."""
     folder = target.parent if str(target.parent) else Path(".")
-    mode = "wb" if isinstance(data, bytes) else "w"
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=folder)
+    _remove_stale(folder, target.name, suffix)
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.{os.getpid()}.", suffix=suffix, dir=folder)
+    os.close(fd)
     umask = os.umask(0)
     os.umask(umask)
     os.chmod(tmp, 0o666 & ~umask)  # as an ordinary new file would be, not mkstemp's 0600
+    return Path(tmp)
+
+
+def _remove_stale(folder: Path, name: str, suffix: str) -> None:
+    import glob
+
+    for old in folder.glob(f".{glob.escape(name)}.*{suffix}"):
+        pid = old.name[len(name) + 2 :].split(".", 1)[0]
+        if pid.isdigit() and not _alive(int(pid)):
+            old.unlink(missing_ok=True)
+
+
+def _alive(pid: int) -> bool:
     try:
-        with os.fdopen(fd, mode) as f:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True  # another user's process
+    return True
+
+
+def write_atomic(path: str | os.PathLike[str], data: str | bytes) -> Path:
+    target = Path(path)
+    tmp = temp_beside(target)
+    try:
+        with open(tmp, "wb" if isinstance(data, bytes) else "w") as f:
             f.write(data)
             f.flush()
             os.fsync(f.fileno())
         os.replace(tmp, target)
     except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
+        tmp.unlink(missing_ok=True)
         raise
     return target
 

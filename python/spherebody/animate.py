@@ -16,13 +16,13 @@ encoded 517 frames/s on a 2-core machine, where the encoder alone reaches 715.
 from __future__ import annotations
 
 import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from ._core import Body, Camera, Environment, contacts_over_motion, render_frames, write_png
+from ._files import temp_beside
 from .composite import Background as _Background, composite
 from .views import out_of_frame, view_camera
 
@@ -234,9 +234,7 @@ class _Mp4Sink:
         if width % 2 or height % 2:
             raise ValueError(f"video size {width}x{height}: H.264 needs even width and height")
         path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp.mp4", dir=path.parent)
-        os.close(fd)
-        self.path, self.tmp = path, Path(tmp)
+        self.path, self.tmp = path, temp_beside(path, ".tmp.mp4")
         self.container = av.open(str(self.tmp), mode="w", format="mp4")
         self.stream = self.container.add_stream("libx264", rate=Fraction(fps).limit_denominator(1000))
         self.stream.width, self.stream.height, self.stream.pix_fmt = width, height, "yuv420p"

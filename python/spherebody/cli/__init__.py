@@ -40,9 +40,26 @@ def parser() -> argparse.ArgumentParser:
     return p
 
 
+class _Terminated(BaseException):
+    """SIGTERM, raised where Python code runs next, so outputs in progress are cleaned up
+    (their ``except BaseException`` / ``finally``) as on Ctrl-C."""
+
+
+def _terminate_cleanly() -> None:
+    import signal
+    import threading
+
+    def stop(signum, frame):
+        raise _Terminated()
+
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGTERM, stop)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     args = parser().parse_args(argv)
     try:
+        _terminate_cleanly()
         return int(args.func(args))
     except BrokenPipeError:
         # the reader of our output went away (`spherebody angles --list | head`): not an error
@@ -57,6 +74,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("spherebody: interrupted", file=sys.stderr)
         return 130
+    except _Terminated:
+        print("spherebody: terminated", file=sys.stderr)
+        return 143
     except MemoryError:
         print("spherebody: error: out of memory", file=sys.stderr)
         return 2

@@ -38,7 +38,14 @@ pub struct PolygonDistance {
     pub point: DVec3,
 }
 
+/// How far a vertex may lie off its polygon's plane: this, or this fraction of the polygon's
+/// enclosing radius where that is more (meshes exported in single precision).
+pub const PLANAR_TOLERANCE_M: f64 = 1e-3;
+pub const PLANAR_TOLERANCE_OF_SIZE: f64 = 0.005;
+
 impl Polygon {
+    /// A named planar polygon: at least three finite vertices enclosing an area, each within
+    /// 1 mm (or 0.5 % of the polygon's size, if more) of their common plane.
     pub fn new(name: &str, vertices: Vec<DVec3>, color: Option<[f64; 3]>) -> Result<Polygon> {
         if vertices.len() < 3 || vertices.iter().any(|v| !v.is_finite()) {
             return Err(Error::value(format!("polygon '{name}': expected at least 3 finite vertices")));
@@ -61,6 +68,10 @@ impl Polygon {
         let (lo, hi) = flat.iter().fold((DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
         let c = 0.5 * (lo + hi);
         let radius = flat.iter().map(|p| (*p - c).length()).fold(0.0, f64::max);
+        let tolerance = PLANAR_TOLERANCE_M.max(PLANAR_TOLERANCE_OF_SIZE * radius);
+        if let Some((k, off)) = vertices.iter().map(|p| (*p - origin).dot(normal).abs()).enumerate().find(|(_, d)| *d > tolerance) {
+            return Err(Error::value(format!("polygon '{name}': vertex {k} is {off:.4} m off the plane of the others (at most {tolerance:.4} m); polygons are planar: split it")));
+        }
         Ok(Polygon { name: name.to_string(), offset: normal.dot(origin), normal, origin, u, v, flat, circle: (c, radius), vertices, color })
     }
 

@@ -56,15 +56,23 @@ pub fn environment_to_json(polygons: &[Polygon]) -> String {
 /// material, else "face N".
 pub fn environment_from_obj(text: &str, origin: &str) -> Result<Vec<Polygon>> {
     let obj = parse_obj(text, origin)?;
-    obj.faces
-        .iter()
-        .enumerate()
-        .map(|(k, f)| {
-            let name = f.name.clone().unwrap_or_else(|| format!("face {}", k + 1));
-            Polygon::new(&name, f.indices.iter().map(|&i| obj.vertices[i]).collect(), None)
-                .map_err(|e| Error::Parse { location: format!("{origin}:{}", f.line), message: e.to_string() })
-        })
-        .collect()
+    let mut polygons = Vec::with_capacity(obj.faces.len());
+    for (k, f) in obj.faces.iter().enumerate() {
+        let name = f.name.clone().unwrap_or_else(|| format!("face {}", k + 1));
+        let corners: Vec<DVec3> = f.indices.iter().map(|&i| obj.vertices[i]).collect();
+        let at = |e: Error| Error::Parse { location: format!("{origin}:{}", f.line), message: e.to_string() };
+        match Polygon::new(&name, corners.clone(), None) {
+            Ok(p) => polygons.push(p),
+            // A mesh's face that is not flat is drawn as the triangles of its fan.
+            Err(_) if corners.len() > 3 => {
+                for t in 1..corners.len() - 1 {
+                    polygons.push(Polygon::new(&name, vec![corners[0], corners[t], corners[t + 1]], None).map_err(at)?);
+                }
+            }
+            Err(e) => return Err(at(e)),
+        }
+    }
+    Ok(polygons)
 }
 
 /// Reads an environment: `.obj` as OBJ, anything else as the JSON format.

@@ -67,6 +67,11 @@ fn scalar(v: &Value) -> Option<String> {
     }
 }
 
+/// The largest facing (a hundred turns) and keyframe time (about 11 days) read: beyond them
+/// differences of two values lose all their digits, and nothing real comes near.
+const MAX_FACING_DEG: f64 = 36_000.0;
+const MAX_TIME_MS: f64 = 1e9;
+
 fn number(v: &Value) -> Option<f64> {
     scalar(v)?.parse::<f64>().ok().filter(|x| x.is_finite())
 }
@@ -121,7 +126,7 @@ pub fn parse_ms_json(text: &str, origin: &str) -> Result<(Score, Vec<String>)> {
             Some(r) => {
                 let arr = r.as_array().filter(|a| a.len() == 2).ok_or_else(|| perr(origin, &format!("{path}.rotation"), "expected [\"ToRight\" or \"ToLeft\", degrees]"))?;
                 let way = scalar(&arr[0]).unwrap_or_default();
-                let deg = number(&arr[1]).ok_or_else(|| perr(origin, &format!("{path}.rotation[1]"), "expected a number of degrees"))?;
+                let deg = number(&arr[1]).filter(|d| d.abs() <= MAX_FACING_DEG).ok_or_else(|| perr(origin, &format!("{path}.rotation[1]"), format!("expected a number of degrees within ±{MAX_FACING_DEG}")))?;
                 match way.to_ascii_lowercase().as_str() {
                     "toright" => deg,
                     "toleft" => -deg,
@@ -134,7 +139,7 @@ pub fn parse_ms_json(text: &str, origin: &str) -> Result<(Score, Vec<String>)> {
                 warnings.push(format!("{origin}: {path}: no start time; keyframe skipped (the suite's player never reaches it)"));
                 continue;
             }
-            Some(t) => number(t).ok_or_else(|| perr(origin, &format!("{path}.\"start time\""), "expected a time in milliseconds"))?,
+            Some(t) => number(t).filter(|t| t.abs() <= MAX_TIME_MS).ok_or_else(|| perr(origin, &format!("{path}.\"start time\""), format!("expected a time in milliseconds within ±{MAX_TIME_MS}")))?,
         };
         if let Some(&(prev, _, _)) = poses.last() {
             if time <= prev {
