@@ -12,7 +12,7 @@ SUDO         := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 # No wheel cache: a fresh machine would only hold every wheel twice (CI's disk has run out doing so).
 PIP          := $(BIN)/pip install -q --disable-pip-version-check --no-cache-dir -c constraints.txt
 
-.PHONY: demo test build rust-test py-test viewer-test bench golden model clean
+.PHONY: demo test build rust-test py-test viewer-test bench golden model clean fuzz
 
 $(STAMPS)/venv: constraints.txt
 	@command -v cargo >/dev/null || { echo "cargo not found: install Rust (https://rustup.rs)"; exit 2; }
@@ -45,8 +45,9 @@ build: $(STAMPS)/build $(STAMPS)/page
 demo: build
 	$(BIN)/spherebody demo
 
+# The core's tests, and the short run of every fuzz target (seeds and 2,000 mutations each).
 rust-test:
-	cargo test --release --locked -p spherebody-core
+	cargo test --release --locked -p spherebody-core -p spherebody-fuzz
 
 viewer-test: $(STAMPS)/npm
 	cd viewer && npx tsc --noEmit && npx vitest run --silent
@@ -70,6 +71,20 @@ bench: build $(STAMPS)/bench-deps $(STAMPS)/chromium
 	$(BIN)/python bench/animate_bench.py
 	$(BIN)/python bench/viewer_bench.py
 	$(BIN)/python bench/laban_bench.py
+
+# Fuzzing for FUZZ_S seconds a target (FUZZ_RUNS=N also stops each after N executions):
+# libFuzzer over every core parser (coverage-guided, stable Rust), atheris over the Python-side
+# camera loader, every loader through the Python API with the corpus that grew, and the viewer
+# server's load test for a minute. Findings go to target/fuzz-findings/.
+FUZZ_S ?= 60
+$(STAMPS)/fuzz-deps: $(STAMPS)/venv
+	$(PIP) atheris
+	@touch $@
+
+fuzz: build $(STAMPS)/fuzz-deps
+	FUZZ_RUNS=$(FUZZ_RUNS) bash crates/spherebody-fuzz/fuzz.sh $(FUZZ_S)
+	$(BIN)/python fuzz/atheris_run.py camera_json $(FUZZ_S) $(or $(FUZZ_RUNS),-1)
+	SPHEREBODY_FUZZ_PY_RUNS=5000 SPHEREBODY_LOAD_S=60 $(BIN)/python -m pytest -q tests/test_fuzz_python.py tests/test_server_limits.py
 
 # Refit the reference adults' committed models (crates/spherebody-core/data/default-*.json)
 # after a change to the anthropometric data or to the sphere decomposition.

@@ -235,7 +235,7 @@ fn bone(c: &mut Cursor, degrees: bool) -> Result<AsfBone> {
                 for pair in text.split('(').skip(1) {
                     let inner = pair.split(')').next().unwrap_or("");
                     let mut it = inner.split_ascii_whitespace();
-                    let parse = |t: Option<&str>| t.map(|t| t.parse::<f64>().ok().or(if t.contains("inf") { Some(if t.starts_with('-') { f64::NEG_INFINITY } else { f64::INFINITY }) } else { None }));
+                    let parse = |t: Option<&str>| t.map(|t| t.parse::<f64>().ok().filter(|v| !v.is_nan()).or(if t.contains("inf") { Some(if t.starts_with('-') { f64::NEG_INFINITY } else { f64::INFINITY }) } else { None }));
                     match (parse(it.next()), parse(it.next())) {
                         (Some(Some(a)), Some(Some(z))) => b.limits.push((a, z)),
                         _ => return Err(c.err(format!("limits: expected (low high), found '({inner})'"))),

@@ -89,7 +89,7 @@ pub fn check_c3d(bytes: &[u8], origin: &str) -> Result<C3dSummary> {
     let data_block = word(16) as u16 as usize;
     let section_end = (start + bytes[start + 2] as usize * 512).min(bytes.len());
 
-    let mut groups: Vec<(i8, String)> = Vec::new();
+    let mut groups: Vec<(u8, String)> = Vec::new();
     let mut wanted = Wanted::default();
     let mut parameters = 0;
     let mut at = start + 4;
@@ -111,11 +111,11 @@ pub fn check_c3d(bytes: &[u8], origin: &str) -> Result<C3dSummary> {
             return Err(err(origin, offset_at, format!("record '{name}' points to byte {record_end}, outside the parameter section (bytes {start}..{section_end})")));
         }
         if id < 0 {
-            groups.push((-id, name));
+            groups.push((id.unsigned_abs(), name));
         } else if id > 0 {
             parameters += 1;
             let value = parameter_value(bytes, body, record_end, &name, origin)?;
-            wanted.take(id, &name, value, processor);
+            wanted.take(id.unsigned_abs(), &name, value, processor);
         }
         if next == 0 {
             break;
@@ -123,7 +123,7 @@ pub fn check_c3d(bytes: &[u8], origin: &str) -> Result<C3dSummary> {
         at = record_end;
     }
     let point_group = groups.iter().find(|(_, n)| n == "POINT").map(|(i, _)| *i);
-    let from_point = |v: Option<(i8, f64)>| v.filter(|(g, _)| Some(*g) == point_group).map(|(_, x)| x);
+    let from_point = |v: Option<(u8, f64)>| v.filter(|(g, _)| Some(*g) == point_group).map(|(_, x)| x);
     let points = from_point(wanted.used).map_or(header_points, |u| u.max(0.0) as usize);
     let rate_hz = from_point(wanted.rate).unwrap_or(header_rate);
     let frames_declared = from_point(wanted.frames).map_or(last.saturating_sub(first) + 1, |f| f.max(0.0) as usize);
@@ -168,13 +168,13 @@ fn parameter_value<'a>(bytes: &'a [u8], body: usize, end: usize, name: &str, ori
 /// The POINT parameters the summary needs, with the group each came from.
 #[derive(Default)]
 struct Wanted {
-    used: Option<(i8, f64)>,
-    frames: Option<(i8, f64)>,
-    rate: Option<(i8, f64)>,
+    used: Option<(u8, f64)>,
+    frames: Option<(u8, f64)>,
+    rate: Option<(u8, f64)>,
 }
 
 impl Wanted {
-    fn take(&mut self, group: i8, name: &str, (kind, data): (i8, &[u8]), p: Processor) {
+    fn take(&mut self, group: u8, name: &str, (kind, data): (i8, &[u8]), p: Processor) {
         let number = match (kind, data.len()) {
             (2, n) if n >= 2 => Some(p.int16([data[0], data[1]]) as u16 as f64),
             (4, n) if n >= 4 => Some(p.float([data[0], data[1], data[2], data[3]])),
@@ -246,5 +246,13 @@ mod tests {
         let e = check_c3d(&b, "t.c3d").unwrap_err().to_string();
         assert!(e.contains("outside the parameter section"), "{e}");
         assert!(check_c3d(b"short", "t.c3d").unwrap_err().to_string().contains("not a C3D"));
+    }
+
+    #[test]
+    fn group_id_minus_128_is_a_group() {
+        // A fuzz finding: negating the id -128 overflowed.
+        let mut b = file(50.0, 1);
+        b[512 + 5] = 0x80;
+        assert_eq!(check_c3d(&b, "t.c3d").unwrap().points, 1);
     }
 }

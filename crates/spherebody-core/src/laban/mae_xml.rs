@@ -115,8 +115,8 @@ pub fn parse_mae_xml(text: &str, origin: &str) -> Result<Score> {
     r.only(first, &["index", "beatDuration", "beats"])?;
     let beat_duration_s = r.number(first, "beatDuration")? * unit_s;
     let beats_per_measure = r.count(first, "beats")?;
-    if !(beat_duration_s > 0.0) || beats_per_measure == 0 {
-        return Err(r.at(first, "the beat duration and the beats per measure must be positive"));
+    if !(beat_duration_s > 0.0 && beat_duration_s <= crate::limits::MAX_SCORE_S) || beats_per_measure == 0 {
+        return Err(r.at(first, format!("the beat duration ({beat_duration_s} s) must be positive and at most {} s, and the beats per measure positive", crate::limits::MAX_SCORE_S)));
     }
     let mut score = Score {
         title,
