@@ -142,6 +142,11 @@ def test_read_only_outputs_and_huge_thread_counts(body):
     assert np.array_equal(big.spheres[:5], r.spheres) and time.perf_counter() - t0 < 20  # was 40 s: capped
     with pytest.raises(sb.ArgumentError, match="at most"):
         sb.Camera.look_at([4, 0, 1], [0, 0, 1], width=16384, height=16384, fov_deg=40)
+    with pytest.raises(sb.ArgumentError, match="at most 2000000 frames"):
+        body.random_rotations(10**12)
+    big_cam = sb.Camera.look_at([4, 0, 1], [0, 0, 1], width=8192, height=8192, fov_deg=40)
+    with pytest.raises(sb.ArgumentError, match="render fewer frames at a time"):
+        sb.render_frames(np.repeat(r.spheres, 8, 0), big_cam, body=body)
 
 
 def test_deep_json_bad_bytes_and_wrong_types_are_one_line(tmp_path):

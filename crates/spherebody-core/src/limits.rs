@@ -14,6 +14,8 @@ pub const MAX_MESH_ELEMENTS: usize = 20_000_000;
 /// Pixels on a side of a picture, and pixels in all (8192 x 8192).
 pub const MAX_IMAGE_SIDE: usize = 16_384;
 pub const MAX_IMAGE_PIXELS: usize = 1 << 26;
+/// Bytes of pictures one call may return at once (`render_frames`; videos are streamed).
+pub const MAX_FRAMES_BYTES: usize = 4 << 30;
 /// The longest bone of a capture skeleton drawn as spheres (about 560 spheres of the largest
 /// radius): a longer one is a file in other units than assumed, or not a body.
 pub const MAX_BONE_M: f64 = 50.0;

@@ -380,6 +380,9 @@ impl PyBody {
     #[pyo3(signature = (n, *, seed = 0))]
     fn random_rotations<'py>(&self, py: Python<'py>, n: usize, seed: u64) -> PyResult<Bound<'py, PyAny>> {
         let nj = self.model.n_joints();
+        if n > spherebody_core::limits::MAX_FRAMES {
+            return Err(arg_err(format!("n = {n}: at most {} frames", spherebody_core::limits::MAX_FRAMES)));
+        }
         let mut data = Vec::with_capacity(n * nj * 4);
         for i in 0..n as u64 {
             for q in spherebody_core::collide::stops::sample_pose(&self.model, seed.wrapping_add(i)) {

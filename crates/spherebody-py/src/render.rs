@@ -283,6 +283,12 @@ pub fn render_frames<'py>(
     }
     let rgba_bytes = cam.width * cam.height * 4;
     let frame_bytes = if yuv { yuv420_len(cam.width, cam.height) } else { rgba_bytes };
+    if n.saturating_mul(frame_bytes) > spherebody_core::limits::MAX_FRAMES_BYTES {
+        return Err(arg_err(format!(
+            "{n} frames of {}×{} would take {:.1} GB, over the {} GB one call may return: render fewer frames at a time (animate streams a take to video)",
+            cam.width, cam.height, (n as f64) * frame_bytes as f64 / 1e9, spherebody_core::limits::MAX_FRAMES_BYTES >> 30
+        )));
+    }
     let mut out = vec![0u8; n * frame_bytes];
     py.detach(|| {
         // Each worker draws into its own RGBA scratch when the output is YUV.

@@ -4,6 +4,14 @@
 //! primitive movement concepts, `processors`: one per part, `perform`: the monitor);
 //! movement read back as a score (`transcribe`, with `observe` the shared reading of where
 //! parts point); the staff drawn (`staff_svg`).
+//!
+//! **Direction convention.** A part's direction is its extremity from its base (upper arm
+//! shoulder→elbow, forearm elbow→wrist, whole arm shoulder→wrist; legs alike; the head where
+//! the face points) in the *standard cross of axes*: up the vertical, forward where the
+//! pelvis faces; eight horizontal directions 45° apart, levels ±45°, place high/low straight
+//! up/down. It is Hutchinson Guest's standard system, the one MAE and the LabanotationSuite
+//! use, so their scores mean what they meant to their writers. The pelvis (not the chest) is
+//! the front because arm gestures turn the chest and must not turn their own reference.
 
 pub mod concepts;
 pub mod mae_xml;
