@@ -354,7 +354,7 @@ def retarget(body: Body, anim: Animation, rig: str | None = None, mapping: dict 
         plan, family = plan_from_match(anim, match), match.family
     n = anim.n_frames
     pos = np.asarray(anim.positions())  # (N, P, 3) metres
-    world = quat_to_matrix(np.asarray(anim.world_rotations_wxyz()))  # (N, J, 3, 3)
+    world = _Matrices(np.asarray(anim.world_rotations_wxyz()))  # world[...] is (..., 3, 3)
     rest = rest_points(anim)
     P = lambda pts, src=pos: np.mean([src[..., i, :] for i in pts], 0)
     hips = plan["l_thigh"].a + plan["r_thigh"].a
@@ -474,8 +474,7 @@ def retarget(body: Body, anim: Animation, rig: str | None = None, mapping: dict 
     root = np.zeros((n, body.n_joints, 3))
     root[:, 0] = hipc - np.einsum("nij,j->ni", B[seg["pelvis"]], hip_mid_rest - cm_rest) - cm_rest
     # The feet alone, as a logical window (seed §4: only they and the path to them are computed).
-    soles = body.forward_batch(rotations, translations=root, window=["l_foot", "r_foot"])
-    sole = (soles.spheres[:, :, 2] - soles.spheres[:, :, 3]).min(1)
+    sole = _by_chunks(n, lambda c: _lowest(body.forward_batch(rotations[c], translations=root[c], window=["l_foot", "r_foot"]).spheres))
     hip_rise = P((plan["pelvis"].driver,), Wp)[:, 2] if plan["pelvis"].driver >= 0 else P(hips, Wp)[:, 2]
     if n > 1 and np.ptp(hip_rise) < 1e-3 and np.ptp(sole) > 0.01:
         # The rig measures no height of the hips (no root translation): a foot stands on the
@@ -489,13 +488,14 @@ def retarget(body: Body, anim: Animation, rig: str | None = None, mapping: dict 
     if untangle:
         rotations, untangled = body.untangle(rotations, translations=root)
     # How far each segment points from the capture's bone, after everything above.
-    final = np.asarray(body.forward_batch(rotations, translations=root).world_from_segment)[..., :3, :3]
-    for s in order:
-        e = plan.get(body.segment_names[s])
-        if e is not None and e.mode in ("limb", "trunk") and e.driver >= 0 and e.a != e.b:
-            d_cap = _unit(P(e.b, Wp) - P(e.a, Wp))
-            d_body = final[:, s] @ direction(body.segment_names[s])
-            errors[body.segment_names[s]] = np.degrees(np.arccos(np.clip(np.sum(d_cap * d_body, -1), -1, 1)))
+    measured = [s for s in order if (e := plan.get(body.segment_names[s])) is not None and e.mode in ("limb", "trunk") and e.driver >= 0 and e.a != e.b]
+    axes = np.array([direction(body.segment_names[s]) for s in measured]).reshape(-1, 3)
+    pointing = _by_chunks(n, lambda c: np.einsum(
+        "nsij,sj->nsi", np.asarray(body.forward_batch(rotations[c], translations=root[c]).world_from_segment)[:, measured, :3, :3], axes))
+    for k, s in enumerate(measured):
+        e = plan[body.segment_names[s]]
+        d_cap = _unit(P(e.b, Wp) - P(e.a, Wp))
+        errors[body.segment_names[s]] = np.degrees(np.arccos(np.clip(np.sum(d_cap * pointing[:, k], -1), -1, 1)))
     used = {i for e in plan.values() for i in (e.driver, *e.a, *e.b) if i >= 0}
     feet = _feet_on_floor(body, rotations, root, anim.frame_time_s)
     feet["height_set"] = floor_how
@@ -540,24 +540,57 @@ _STANCE_M = 0.02
 _PENETRATION_M = 0.005
 
 
+class _Matrices:
+    """Rotation matrices of quaternions, made for the frames or joints asked (``world[k]``,
+    ``world[:, j]``): the whole (N, J, 3, 3) array would be 2.25 times the quaternions."""
+
+    def __init__(self, wxyz: np.ndarray):
+        self.wxyz = wxyz
+
+    def __getitem__(self, key) -> np.ndarray:
+        return quat_to_matrix(self.wxyz[key])
+
+
+# Frames per forward_batch where only a reduction of its spheres is kept: the memory of a
+# long take's retargeting goes with its output, not with every sphere of every frame.
+_CHUNK = 4096
+
+
+def _by_chunks(n: int, fn):
+    """``fn(frames)`` over consecutive chunks of frames, concatenated along the frames (each
+    element of a tuple separately)."""
+    parts = [fn(slice(i, i + _CHUNK)) for i in range(0, max(n, 1), _CHUNK)]
+    if isinstance(parts[0], tuple):
+        return tuple(np.concatenate(p) for p in zip(*parts))
+    return np.concatenate(parts)
+
+
+def _lowest(spheres: np.ndarray) -> np.ndarray:
+    """(N,) the lowest point of (N, K, 4) spheres."""
+    return (spheres[..., 2] - spheres[..., 3]).min(1)
+
+
 def _feet_on_floor(body: Body, rotations: np.ndarray, root: np.ndarray, frame_time_s: float) -> dict:
     """Floor penetration (how deep and how often the soles go below the floor) and foot
     sliding (how fast each foot moves along the floor while it stands on it), from the feet
     alone (a logical window)."""
-    res = body.forward_batch(rotations, translations=root, window=["l_foot", "r_foot"])
-    seg = np.asarray(body.spheres("full")["segment"])[res.sphere_ids]
-    sp = res.spheres
+    feet = [body.segment_index(f"{side}_foot") for side in ("l", "r")]
+
+    def measure(c: slice) -> tuple[np.ndarray, ...]:
+        res = body.forward_batch(rotations[c], translations=root[c], window=["l_foot", "r_foot"])
+        seg = np.asarray(body.spheres("full")["segment"])[res.sphere_ids]
+        sp, at = res.spheres, np.asarray(res.world_from_segment)
+        per_foot = [(_lowest(sp[:, seg == s]), at[:, list(res.segment_ids).index(s), :2, 3]) for s in feet]
+        return (_lowest(sp), *(a for pair in per_foot for a in pair))
+
+    lowest_all, *per_foot = _by_chunks(len(rotations), measure)
     out = {}
-    lowest_all = (sp[..., 2] - sp[..., 3]).min(1)
     below = lowest_all < -_PENETRATION_M
     out["penetration_frames"] = float(below.mean()) if len(below) else 0.0
     out["penetration_max_mm"] = float(max(0.0, -lowest_all.min()) * 1e3) if len(below) else 0.0
-    for side in ("l", "r"):
-        s = body.segment_index(f"{side}_foot")
-        k = seg == s
-        height = (sp[:, k, 2] - sp[:, k, 3]).min(1)
+    for k, side in enumerate(("l", "r")):
         # The foot's own centre along the floor (its lowest sphere would hop heel to toe).
-        point = np.asarray(res.world_from_segment)[:, list(res.segment_ids).index(s), :2, 3]
+        height, point = per_foot[2 * k], per_foot[2 * k + 1]
         stance = height < _STANCE_M
         both = stance[1:] & stance[:-1]
         speed = np.linalg.norm(np.diff(point, axis=0), axis=1) / frame_time_s
