@@ -226,3 +226,13 @@ def test_outputs_have_an_ordinary_files_mode(tmp_path, body):
         os.umask(umask)
     modes = {f.name: stat.S_IMODE(f.stat().st_mode) for f in tmp_path.iterdir()}
     assert modes == {"v.mp4": 0o644, "v.contacts.txt": 0o644, "p.png": 0o644}, modes
+
+
+def test_export_html_with_no_motion_and_takes_with_no_contacts(tmp_path):
+    r = cli("export-html", "-o", tmp_path / "rest.html")  # no motion: the body at rest
+    assert r.returncode == 0 and (tmp_path / "rest.html").stat().st_size > 10_000, r.stderr
+    still = tmp_path / "still.json"  # three frames at rest: no contact anywhere
+    still.write_text(json.dumps({"format": "spherebody.motion", "version": 1, "frame_time_s": 0.1, "joints": [], "rotations_wxyz": [[], [], []]}))
+    assert "no contacts" in cli("contacts", still).stdout
+    r = cli("export-html", still, "-o", tmp_path / "still.html")
+    assert r.returncode == 0 and "3 frames" in r.stdout, r.stderr

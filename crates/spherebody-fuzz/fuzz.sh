@@ -17,10 +17,16 @@ bin=$CARGO_TARGET_DIR/$host/fuzz/fuzz
 rm -rf target/fuzz-seeds && $CARGO_TARGET_DIR/fuzz/seeds target/fuzz-seeds
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=($(ls target/fuzz-seeds))
-mkdir -p target/fuzz-findings
+mkdir -p target/fuzz-findings target/fuzz-artifacts
 status=0
+# Past findings first, under overflow checks: each must now pass.
+for d in crates/spherebody-fuzz/findings/*/; do
+  t=$(basename "$d")
+  SPHEREBODY_FUZZ_TARGET=$t "$bin" "$d"* >"target/fuzz-artifacts/replay-$t.log" 2>&1 || { echo "finding in $d breaks $t again"; status=1; }
+done
 printf '%-18s %12s %8s %s\n' target executions seconds result
 for t in "${targets[@]}"; do
+  rm -rf "target/fuzz-artifacts/$t"
   mkdir -p "target/fuzz-corpus/$t" "target/fuzz-artifacts/$t"
   log=target/fuzz-artifacts/$t.log
   if SPHEREBODY_FUZZ_TARGET=$t "$bin" -max_total_time="$seconds" ${FUZZ_RUNS:+-runs=$FUZZ_RUNS} -max_len=65536 -rss_limit_mb=2048 -timeout=10 \

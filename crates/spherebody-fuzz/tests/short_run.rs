@@ -11,6 +11,23 @@ fn runs() -> usize {
     std::env::var("SPHEREBODY_FUZZ_RUNS").ok().and_then(|v| v.parse().ok()).unwrap_or(2_000)
 }
 
+/// Inputs the fuzzers found (`findings/TARGET/*`, made from the project's own seeds), replayed
+/// here and, with overflow checks on, by `fuzz.sh` before it fuzzes.
+#[test]
+fn every_finding_is_fixed() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("findings");
+    let mut replayed = 0;
+    for (name, target) in TARGETS {
+        let Ok(entries) = std::fs::read_dir(root.join(name)) else { continue };
+        for e in entries.flatten() {
+            let data = std::fs::read(e.path()).expect("a finding");
+            assert!(catch_unwind(AssertUnwindSafe(|| target(&data))).is_ok(), "{} still breaks {name}", e.path().display());
+            replayed += 1;
+        }
+    }
+    assert!(replayed >= 2);
+}
+
 #[test]
 fn every_target_has_seeds() {
     for (name, _) in TARGETS {

@@ -263,7 +263,7 @@ fn weld(vertices: &[DVec3], eps: f64) -> (Vec<DVec3>, Vec<u32>) {
         'search: for dx in -1..=1 {
             for dy in -1..=1 {
                 for dz in -1..=1 {
-                    if let Some(list) = grid.get(&(x + dx, y + dy, z + dz)) {
+                    if let Some(list) = grid.get(&(x.saturating_add(dx), y.saturating_add(dy), z.saturating_add(dz))) {
                         if let Some(&k) = list.iter().find(|&&k| kept[k as usize].distance(*v) <= eps) {
                             found = Some(k);
                             break 'search;
