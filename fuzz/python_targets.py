@@ -11,6 +11,7 @@ its seeds, their mutations and whatever ``make fuzz`` grew in ``target/fuzz-corp
 
 from __future__ import annotations
 
+import json
 import os
 import tempfile
 from pathlib import Path
@@ -133,21 +134,25 @@ def _written_seeds(name: str) -> list[bytes]:
     if name == "environment_json":
         return [sb.Environment.load(ROOT / "python" / "spherebody" / "data" / "cockpit.obj").to_json().encode()]
     if name in ("mesh_obj", "mesh_stl", "mesh_ply", "sections_json"):
-        return [TETRA[name]]
+        return [_tetra()[name]]
     return []
 
 
-TETRA = {
-    "mesh_obj": b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n",
-    "mesh_stl": b"solid t\n" + b"".join(
-        b"facet normal 0 0 0\nouter loop\n" + b"".join(b"vertex %d %d %d\n" % v for v in f) + b"endloop\nendfacet\n"
-        for f in (((0, 0, 0), (0, 1, 0), (1, 0, 0)), ((0, 0, 0), (1, 0, 0), (0, 0, 1)), ((0, 0, 0), (0, 0, 1), (0, 1, 0)), ((1, 0, 0), (0, 1, 0), (0, 0, 1)))
-    ) + b"endsolid t\n",
-    "mesh_ply": b"ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\nelement face 4\n"
-                b"property list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n",
-    "sections_json": b'{"format": "spherebody.sections", "version": 1, "closed": true, "outlines": [[[0, 0, 0], [0.1, 0, 0], [0.1, 0.1, 0], [0, 0.1, 0]], '
-                     b'[[0, 0, 0.2], [0.12, 0, 0.2], [0.12, 0.1, 0.2], [0, 0.1, 0.2]]]}',
-}
+def _tetra() -> dict[str, bytes]:
+    """A tetrahedron as OBJ, ASCII STL, ASCII PLY and as two stacked outlines."""
+    v = [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)]
+    f = [(0, 2, 1), (0, 1, 3), (0, 3, 2), (1, 2, 3)]
+    line = lambda *xs: " ".join(map(str, xs)) + "\n"
+    facets = "".join("facet normal 0 0 0\nouter loop\n" + "".join(line("vertex", *v[i]) for i in t) + "endloop\nendfacet\n" for t in f)
+    ply_head = f"ply\nformat ascii 1.0\nelement vertex {len(v)}\n" + "".join(f"property float {c}\n" for c in "xyz")
+    ply_head += f"element face {len(f)}\nproperty list uchar int vertex_indices\nend_header\n"
+    square = lambda z, w: [[0, 0, z], [w, 0, z], [w, 0.1, z], [0, 0.1, z]]
+    return {
+        "mesh_obj": ("".join(line("v", *p) for p in v) + "".join(line("f", *(i + 1 for i in t)) for t in f)).encode(),
+        "mesh_stl": f"solid t\n{facets}endsolid t\n".encode(),
+        "mesh_ply": (ply_head + "".join(line(*p) for p in v) + "".join(line(3, *t) for t in f)).encode(),
+        "sections_json": json.dumps({"format": "spherebody.sections", "version": 1, "closed": True, "outlines": [square(0, 0.1), square(0.2, 0.12)]}).encode(),
+    }
 
 
 def mutations(seed: bytes, other: bytes, rng: np.random.Generator, n: int) -> list[bytes]:

@@ -43,18 +43,18 @@ const TETRA_OBJ: &str = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf
 const TETRA_PLY: &str = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\nelement face 4\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
 const SECTIONS: &str = r#"{"format": "spherebody.sections", "version": 1, "closed": true, "outlines": [[[0, 0, 0], [0.1, 0, 0], [0.1, 0.1, 0], [0, 0.1, 0]], [[0, 0, 0.2], [0.12, 0, 0.2], [0.12, 0.1, 0.2], [0, 0.1, 0.2]], [[0.01, 0.01, 0.3], [0.1, 0.01, 0.3], [0.05, 0.09, 0.3]]]}"#;
 
+/// The tetrahedron as ASCII STL, and as binary STL written from what the core reads of it.
 fn tetra_stl() -> Vec<Vec<u8>> {
-    let v = [[0.0f32, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
-    let faces = [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]];
+    let mesh = spherebody_core::io::mesh_files::mesh_from_obj(TETRA_OBJ, "t.obj").expect("the tetrahedron");
+    let corners = |t: &[u32; 3]| t.map(|i| mesh.vertices[i as usize].as_vec3().to_array());
     let mut text = String::from("solid t\n");
-    let mut bin = vec![0u8; 80];
-    bin.extend(4u32.to_le_bytes());
-    for f in faces {
+    let mut bin = [vec![0u8; 80], (mesh.triangles.len() as u32).to_le_bytes().to_vec()].concat();
+    for t in &mesh.triangles {
         text += "facet normal 0 0 0\nouter loop\n";
         bin.extend([0u8; 12]);
-        for i in f {
-            text += &format!("vertex {} {} {}\n", v[i][0], v[i][1], v[i][2]);
-            v[i].iter().for_each(|c| bin.extend(c.to_le_bytes()));
+        for c in corners(t) {
+            text += &format!("vertex {} {} {}\n", c[0], c[1], c[2]);
+            bin.extend(c.iter().flat_map(|x| x.to_le_bytes()));
         }
         text += "endloop\nendfacet\n";
         bin.extend([0u8; 2]);
