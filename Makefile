@@ -17,7 +17,7 @@ PIP          := $(BIN)/pip install -q --disable-pip-version-check --no-cache-dir
 $(STAMPS)/venv: constraints.txt
 	@command -v cargo >/dev/null || { echo "cargo not found: install Rust (https://rustup.rs)"; exit 2; }
 	$(PYTHON) -m venv $(VENV)
-	$(PIP) maturin numpy pytest hypothesis mujoco python-fcl pillow av rich ezc3d playwright
+	$(PIP) maturin numpy pytest hypothesis mujoco python-fcl pillow av rich ezc3d playwright dask distributed bokeh pandas pyarrow
 	$(PIP) --no-deps pybvh
 	@mkdir -p $(STAMPS) && touch $@
 
@@ -71,6 +71,7 @@ bench: build $(STAMPS)/bench-deps $(STAMPS)/chromium
 	$(BIN)/python bench/animate_bench.py
 	$(BIN)/python bench/viewer_bench.py
 	$(BIN)/python bench/laban_bench.py
+	$(BIN)/python bench/batch_bench.py
 
 # Fuzzing for FUZZ_S seconds a target (FUZZ_RUNS=N also stops each after N executions):
 # libFuzzer over every core parser (coverage-guided, stable Rust), atheris over the Python-side

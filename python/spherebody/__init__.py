@@ -93,10 +93,14 @@ __all__ = [
 
 
 def __getattr__(name: str):
-    # The viewer (a server and its page) loads on first use: `sb.view(...)`, `sb.export_html(...)`.
+    # Loaded on first use: the viewer (`sb.view(...)`, `sb.export_html(...)`) and `sb.batch`.
     if name in ("view", "export_html", "viewer"):
         import importlib
 
         viewer = importlib.import_module(f"{__name__}.viewer")
         return viewer if name == "viewer" else getattr(viewer, name)
+    if name == "batch":  # whole corpora on Dask (pandas, pyarrow, distributed load with it)
+        import importlib
+
+        return importlib.import_module(f"{__name__}.batch")
     raise AttributeError(f"module 'spherebody' has no attribute {name!r}")

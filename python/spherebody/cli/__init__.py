@@ -14,6 +14,7 @@
     spherebody fit MESH_OR_SECTIONS [--tolerance M | --spheres N] -o SPHERES.json
     spherebody export-mjcf | export-urdf [MODEL] -o BODY.xml|urdf
     spherebody view [MOTION ...] | export-html MOTION ... -o VIEW.html   the browser viewer
+    spherebody batch INPUTS... -o OUT/ [--scheduler ADDR]   every take measured: one Parquet table
     spherebody demo [-o DIR]                pose the default body, write its world spheres
 
 Bad input prints one line, ``spherebody: error: ...``, and exits with status 2.
@@ -27,9 +28,9 @@ from typing import Sequence
 
 from .._core import Error
 from ..takes import UsageError
-from . import angles, animate, body, capture, contacts, demo, export, fit, laban, pose, render, view
+from . import angles, animate, batch, body, capture, contacts, demo, export, fit, laban, pose, render, view
 
-COMMANDS = (body, pose, angles, contacts, render, capture, animate, laban, fit, export, view, demo)
+COMMANDS = (body, pose, angles, contacts, render, capture, animate, laban, fit, export, view, batch, demo)
 
 
 def parser() -> argparse.ArgumentParser:
