@@ -44,7 +44,7 @@ def corpus_copies(folder: Path, at_least: int) -> list[str]:
 def timed(paths: list[str], workers: int) -> tuple[float, object]:
     client, cluster = batch._local_client(workers)
     try:
-        client.run(lambda: __import__("spherebody").Body.default())  # warm: imports and the body
+        client.run(lambda: __import__("spherebody.batch").batch._body("male") and None)  # warm: imports and the body
         with tempfile.TemporaryDirectory() as out:
             t0 = time.perf_counter()
             table = batch.run(paths, out=out, client=client)

@@ -91,3 +91,12 @@ def test_the_cli_prints_a_summary_and_ctrl_c_leaves_the_finished_part(tmp_path):
     r = subprocess.run([sys.executable, "-m", "spherebody.cli", "batch", *INPUTS, "-o", str(out), "--workers", "2"], capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stderr[-2000:]
     assert "takes:" in r.stdout and "wrote" in r.stdout and f"{len(part)} skipped" in r.stdout + r.stderr
+
+
+def test_media_come_back_from_the_workers(client, tmp_path):
+    take = str(corpus_dir() / "bvh" / "mae_clap" / "am_clap1.bvh")
+    table = batch.run([take], out=tmp_path, client=client, options=batch.Options(html=True, closest=(("l_hand", "r_hand"),)))
+    assert (table["status"] == "ok").all()
+    pages = list((tmp_path / "media").glob("am_clap1-*.html"))
+    assert len(pages) == 1 and pages[0].stat().st_size > 100_000
+    assert -0.05 < table["closest.l_hand.r_hand_m"].iloc[0] < 0.01  # a clap: the hands meet (pressed: negative)

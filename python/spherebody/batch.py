@@ -21,6 +21,7 @@ and as bytes to a remote one (whose workers may not see this file system).
 
 from __future__ import annotations
 
+import functools
 import glob
 import hashlib
 import json
@@ -33,7 +34,7 @@ from typing import Any, Iterable, Sequence
 
 import numpy as np
 
-from ._files import temp_beside, write_atomic
+from ._files import temp_beside
 
 TAKE_SUFFIXES = (".bvh", ".amc", ".c3d", ".json", ".laban", ".xml")
 FORMAT_VERSION = 1  # of the rows: part of the content hash, so a change reruns every take
@@ -126,30 +127,45 @@ def content_hash(src: Source, options: Options) -> str:
 # --- one take ------------------------------------------------------------------------------
 
 
-def measure(src: Source, options: Options, out_dir: str | None = None) -> dict[str, Any]:
-    """One take's row and per-frame table (``{"row": {...}, "frames": {column: array}}``);
-    a failure is a row with ``status`` "failed" and the error's one line."""
+def measure(src: Source, options: Options) -> dict[str, Any]:
+    """One take's row, per-frame table and media (``{"row": {...}, "frames": {column: array},
+    "media": {file name: bytes}}``); a failure is a row with ``status`` "failed" and the
+    error's one line. Nothing is written where the caller could see it: a remote worker's
+    disk is not the client's."""
     from ._core import Error
     from .takes import UsageError
 
     t0 = time.perf_counter()
     row: dict[str, Any] = {"take": src.name, "kind": src.kind, "hash": src.digest, "status": "ok", "error": None}
     frames: dict[str, np.ndarray] = {}
+    media: dict[str, bytes] = {}
     try:
         with tempfile.TemporaryDirectory(prefix="spherebody-batch-") as tmp:
             path, asf = _local_files(src, Path(tmp))
             if src.kind == "c3d":
                 _measure_markers(path, row, frames)
             else:
-                _measure_motion(path, asf, src, options, row, frames, out_dir)
+                _measure_motion(path, asf, src, options, row, frames, media, Path(tmp))
     except (Error, UsageError, OSError, ValueError) as e:
         row.update(status="failed", error=str(e).splitlines()[0] if str(e) else type(e).__name__)
         frames = {}
     except Exception as e:  # a bug of ours: still a row, named as such
         row.update(status="failed", error=f"internal error: {type(e).__name__}: {str(e).splitlines()[0] if str(e) else ''}")
-        frames = {}
+        frames, media = {}, {}
     row["seconds"] = round(time.perf_counter() - t0, 3)
-    return {"row": row, "frames": frames}
+    return {"row": row, "frames": _parquet_bytes(frames) if frames else b"", "media": media}
+
+
+def _parquet_bytes(frames: dict[str, np.ndarray]) -> bytes:
+    """The per-frame table as Parquet, made on the worker (the client only writes it)."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    n = len(next(iter(frames.values())))
+    table = pa.table({"frame": np.arange(n, dtype=np.int32), **frames})
+    sink = pa.BufferOutputStream()
+    pq.write_table(table, sink, compression="zstd")
+    return sink.getvalue().to_pybytes()
 
 
 def _local_files(src: Source, tmp: Path) -> tuple[str, str | None]:
@@ -175,11 +191,11 @@ def _measure_markers(path: str, row: dict, frames: dict) -> None:
     frames["markers_seen"] = (~missing).sum(1).astype(np.int32)
 
 
-def _measure_motion(path: str, asf: str | None, src: Source, options: Options, row: dict, frames: dict, out_dir: str | None) -> None:
-    from ._core import Body, Motion, contacts_over_motion
+def _measure_motion(path: str, asf: str | None, src: Source, options: Options, row: dict, frames: dict, media: dict, tmp: Path) -> None:
+    from ._core import Motion, contacts_over_motion
     from .anatomy import angles_table
 
-    body = Body.default(sex=options.sex)
+    body = _body(options.sex)
     report = None
     if src.kind in ("bvh", "amc"):
         from .retarget import retarget
@@ -226,8 +242,16 @@ def _measure_motion(path: str, asf: str | None, src: Source, options: Options, r
         row[f"{name[:-4]}.max_deg"] = float(np.nanmax(col)) if n else None
     frames.update(time_s=np.arange(n) * dt, contacts=counts.astype(np.int32), max_depth_mm=depth * 1e3, joints_past_stops=past.sum(1).astype(np.int32))
     frames.update({name: angles[:, k] for k, name in enumerate(names)})
-    if out_dir and (options.video or options.html):
-        _media(src, body, rot, tr, dt, Path(out_dir), options)
+    if options.video or options.html:
+        _media(src, body, rot, tr, dt, tmp, options, media)
+
+
+@functools.lru_cache(maxsize=2)
+def _body(sex: str):
+    """The default body, made once per worker process."""
+    from ._core import Body
+
+    return Body.default(sex=sex)
 
 
 def _report_columns(rep: dict, row: dict) -> None:
@@ -246,17 +270,19 @@ def _report_columns(rep: dict, row: dict) -> None:
     )
 
 
-def _media(src: Source, body, rot, tr, dt, out: Path, options: Options) -> None:
+def _media(src: Source, body, rot, tr, dt, tmp: Path, options: Options, media: dict) -> None:
     stem = f"{Path(src.name).stem}-{src.digest[:8]}"
     if options.video:
         from .animate import render_video
 
-        render_video(body, rot, dt, out / "media" / f"{stem}.mp4", translations=tr, progress=False)
+        render_video(body, rot, dt, tmp / f"{stem}.mp4", translations=tr, progress=False)
+        media[f"{stem}.mp4"] = (tmp / f"{stem}.mp4").read_bytes()
     if options.html:
         from .takes import Take
         from .viewer import export_html
 
-        export_html([Take(Path(src.name).name, body, rot, tr, dt)], out / "media" / f"{stem}.html")
+        export_html([Take(Path(src.name).name, body, rot, tr, dt)], tmp / f"{stem}.html")
+        media[f"{stem}.html"] = (tmp / f"{stem}.html").read_bytes()
 
 
 # --- many takes ----------------------------------------------------------------------------
@@ -333,7 +359,7 @@ def _compute(client, sources: list[Source], options: Options, folder: Path, stat
     link = getattr(client, "dashboard_link", None)
     if progress and link:
         print(f"dashboard: {link}")
-    futures = client.map(measure, sources, options=options, out_dir=str(folder), retries=2, pure=False, key=[f"take-{s.digest[:16]}" for s in sources])
+    futures = client.map(measure, sources, options=options, retries=2, pure=False, key=[f"take-{s.digest[:16]}" for s in sources])
     by_key = {f.key: s for f, s in zip(futures, sources)}
     bar = _Bar(state) if progress else None
     try:
@@ -343,7 +369,7 @@ def _compute(client, sources: list[Source], options: Options, folder: Path, stat
                 result = f.result()
             except Exception as e:  # the worker died more times than the retries: the take fails
                 result = {"row": {"take": src.name, "kind": src.kind, "hash": src.digest, "status": "failed",
-                                  "error": f"{type(e).__name__}: {str(e).splitlines()[0] if str(e) else ''}", "seconds": None}, "frames": {}}
+                                  "error": f"{type(e).__name__}: {str(e).splitlines()[0] if str(e) else ''}", "seconds": None}, "frames": b"", "media": {}}
             _keep(result, src, folder)
             ok = result["row"]["status"] == "ok"
             state.done += ok
@@ -358,13 +384,25 @@ def _compute(client, sources: list[Source], options: Options, folder: Path, stat
 
 
 def _keep(result: dict, src: Source, folder: Path) -> None:
-    """The per-frame table first, then the row that says the take is done."""
-    frames = result["frames"]
-    if frames:
-        import pandas as pd
+    """The media and per-frame table first, then the row that says the take is done."""
+    for name, data in result.get("media", {}).items():
+        (folder / "media").mkdir(exist_ok=True)
+        _replace(folder / "media" / name, data)
+    if result["frames"]:
+        _replace(folder / "frames" / f"{Path(src.name).stem}-{src.digest[:8]}.parquet", result["frames"])
+    _replace(folder / "done" / f"{src.digest}.json", (json.dumps(result["row"], sort_keys=True, allow_nan=True) + "\n").encode())
 
-        _write_parquet(pd.DataFrame(frames).rename_axis("frame").reset_index(), folder / "frames" / f"{Path(src.name).stem}-{src.digest[:8]}.parquet")
-    write_atomic(folder / "done" / f"{src.digest}.json", json.dumps(result["row"], sort_keys=True, allow_nan=True) + "\n")
+
+def _replace(path: Path, data: bytes) -> None:
+    """Written beside and renamed into place: never half a file. Not synced to the disk, one
+    take at a time (a batch writes thousands); a lost record is only a take measured again."""
+    tmp = temp_beside(path)
+    try:
+        tmp.write_bytes(data)
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
 
 
 def _table(sources: list[Source], folder: Path):
