@@ -1,6 +1,7 @@
 """Whole corpora (issue 28): the corpus's motion takes (BVH, ASF/AMC, Bandai, MAE, C3D)
 repeated, each copy made distinct by a trailing newline, to at least 200 takes, measured by
-``sb.batch.run`` on a Dask LocalCluster of one worker process and of two; prints the takes
+``sb.batch.run`` on a Dask LocalCluster of one worker process and of two (three times each,
+alternating; medians); prints the takes
 per second, the speed-up of two workers over one, the per-take cost against its frames
 (a least-squares line and how well it fits) and where a take's time goes.
 
@@ -10,6 +11,7 @@ per second, the speed-up of two workers over one, the per-take cost against its 
 from __future__ import annotations
 
 import shutil
+import statistics
 import sys
 import tempfile
 import time
@@ -83,12 +85,16 @@ def main() -> None:
     at_least = int(sys.argv[1]) if len(sys.argv) > 1 else 200
     with tempfile.TemporaryDirectory() as tmp:
         paths = corpus_copies(Path(tmp), at_least)
-        one, table = timed(paths, 1)
-        two, _ = timed(paths, 2)
+        ones, twos = [], []
+        for _ in range(3):  # alternating, medians: the machine's noise is larger than the gap
+            t, table = timed(paths, 1)
+            ones.append(t)
+            twos.append(timed(paths, 2)[0])
+        one, two = statistics.median(ones), statistics.median(twos)
         ok = table[table["status"] == "ok"]
         print(f"batch: {len(paths)} takes ({len(ok)} measured, {int(ok['frames'].sum())} frames)")
-        print(f"  1 worker : {one:6.1f} s  {len(paths) / one:5.2f} takes/s")
-        print(f"  2 workers: {two:6.1f} s  {len(paths) / two:5.2f} takes/s   speed-up {one / two:.2f}x (target >= 1.8x)")
+        print(f"  1 worker : {one:6.1f} s  {len(paths) / one:5.2f} takes/s   (median of {', '.join(f'{t:.1f}' for t in ones)})")
+        print(f"  2 workers: {two:6.1f} s  {len(paths) / two:5.2f} takes/s   (median of {', '.join(f'{t:.1f}' for t in twos)})  speed-up {one / two:.2f}x (target >= 1.8x)")
         body = ok[ok["kind"] != "c3d"]
         x, y = body["frames"].to_numpy(float), body["seconds"].to_numpy(float)
         slope, icept = np.polyfit(x, y, 1)

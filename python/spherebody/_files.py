@@ -34,11 +34,11 @@ def _remove_stale(folder: Path, name: str, suffix: str) -> None:
 
     for old in folder.glob(f".{glob.escape(name)}.*{suffix}"):
         pid = old.name[len(name) + 2 :].split(".", 1)[0]
-        if pid.isdigit() and not _alive(int(pid)):
+        if pid.isdigit() and not alive(int(pid)):
             old.unlink(missing_ok=True)
 
 
-def _alive(pid: int) -> bool:
+def alive(pid: int) -> bool:
     try:
         os.kill(pid, 0)
     except ProcessLookupError:

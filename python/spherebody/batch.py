@@ -316,6 +316,7 @@ def run(paths: Sequence[str | os.PathLike] | Iterable[str], *, out: str | os.Pat
     folder = Path(out) if out is not None else Path(tempfile.mkdtemp(prefix="spherebody-batch-"))
     (folder / "done").mkdir(parents=True, exist_ok=True)
     (folder / "frames").mkdir(exist_ok=True)
+    _clean(folder)
     todo = [s for s in sources if not (folder / "done" / f"{s.digest}.json").is_file()]
     state = Progress(total=len(sources), skipped=len(sources) - len(todo))
     own = client is None and todo
@@ -359,21 +360,24 @@ def _compute(client, sources: list[Source], options: Options, folder: Path, stat
     link = getattr(client, "dashboard_link", None)
     if progress and link:
         print(f"dashboard: {link}")
-    futures = client.map(measure, sources, options=options, retries=2, pure=False, key=[f"take-{s.digest[:16]}" for s in sources])
-    by_key = {f.key: s for f, s in zip(futures, sources)}
+    groups = _groups(sources)
+    futures = client.map(measure_group, groups, options=options, retries=2, pure=False, key=[f"takes-{g[0].digest[:16]}-{len(g)}" for g in groups])
+    by_key = {f.key: g for f, g in zip(futures, groups)}
     bar = _Bar(state) if progress else None
     try:
         for f in as_completed(futures):
-            src = by_key[f.key]
+            group = by_key[f.key]
             try:
-                result = f.result()
-            except Exception as e:  # the worker died more times than the retries: the take fails
-                result = {"row": {"take": src.name, "kind": src.kind, "hash": src.digest, "status": "failed",
-                                  "error": f"{type(e).__name__}: {str(e).splitlines()[0] if str(e) else ''}", "seconds": None}, "frames": b"", "media": {}}
-            _keep(result, src, folder)
-            ok = result["row"]["status"] == "ok"
-            state.done += ok
-            state.failed += not ok
+                results = f.result()
+            except Exception as e:  # the worker died more times than the retries: its takes fail
+                why = f"{type(e).__name__}: {str(e).splitlines()[0] if str(e) else ''}"
+                results = [{"row": {"take": s.name, "kind": s.kind, "hash": s.digest, "status": "failed", "error": why, "seconds": None},
+                            "frames": b"", "media": {}} for s in group]
+            for src, result in zip(group, results):
+                _keep(result, src, folder)
+                ok = result["row"]["status"] == "ok"
+                state.done += ok
+                state.failed += not ok
             if bar:
                 bar.update()
     finally:
@@ -381,6 +385,32 @@ def _compute(client, sources: list[Source], options: Options, folder: Path, stat
             bar.close()
         for f in futures:
             f.cancel()
+
+
+# Small takes travel in groups of about this many input bytes (at most GROUP_TAKES takes), so
+# the scheduler's cost per task stays small beside the work; a large take is a task alone.
+GROUP_BYTES = 1 << 20
+GROUP_TAKES = 16
+
+
+def _groups(sources: list[Source]) -> list[list[Source]]:
+    """Largest first, so no long take is left running alone at the end (the table keeps the
+    inputs' order), packed into groups."""
+    size = lambda s: len(s.data) if s.data is not None else Path(s.path).stat().st_size
+    groups: list[list[Source]] = []
+    room = 0
+    for s in sorted(sources, key=lambda s: -size(s)):
+        if not groups or room < size(s) or len(groups[-1]) >= GROUP_TAKES:
+            groups.append([])
+            room = GROUP_BYTES
+        groups[-1].append(s)
+        room -= size(s)
+    return groups
+
+
+def measure_group(sources: list[Source], options: Options) -> list[dict[str, Any]]:
+    """:func:`measure` for each of a group of takes."""
+    return [measure(s, options) for s in sources]
 
 
 def _keep(result: dict, src: Source, folder: Path) -> None:
@@ -395,14 +425,25 @@ def _keep(result: dict, src: Source, folder: Path) -> None:
 
 def _replace(path: Path, data: bytes) -> None:
     """Written beside and renamed into place: never half a file. Not synced to the disk, one
-    take at a time (a batch writes thousands); a lost record is only a take measured again."""
-    tmp = temp_beside(path)
+    take at a time (a batch writes thousands); a lost record is only a take measured again.
+    A killed run's temporary files are removed when the next run starts (``_clean``)."""
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     try:
         tmp.write_bytes(data)
         os.replace(tmp, path)
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise
+
+
+def _clean(folder: Path) -> None:
+    """Temporary records left by a run that was killed (its process is gone)."""
+    from ._files import alive
+
+    for tmp in (p for d in ("done", "frames", "media") for p in (folder / d).glob(".*.tmp")):
+        pid = tmp.name.rsplit(".", 2)[-2]
+        if pid.isdigit() and not alive(int(pid)):
+            tmp.unlink(missing_ok=True)
 
 
 def _table(sources: list[Source], folder: Path):
