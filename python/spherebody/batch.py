@@ -306,7 +306,9 @@ def run(paths: Sequence[str | os.PathLike] | Iterable[str], *, out: str | os.Pat
     order); with ``out``, results are kept there as they arrive (re-runs skip what is done)
     and the table is written to ``out/takes.parquet``. ``client``: a ``distributed.Client``
     (default: a LocalCluster of ``workers`` processes, one per core). ``send``: "path",
-    "bytes" or "auto" (bytes when the cluster is not local)."""
+    "bytes" or "auto" (bytes when the cluster is not local). A script that starts the local
+    cluster must do so under ``if __name__ == "__main__":`` (its workers are spawned processes
+    that import the script)."""
     import pandas as pd
 
     options = options or Options()
