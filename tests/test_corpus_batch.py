@@ -100,3 +100,15 @@ def test_media_come_back_from_the_workers(client, tmp_path):
     pages = list((tmp_path / "media").glob("am_clap1-*.html"))
     assert len(pages) == 1 and pages[0].stat().st_size > 100_000
     assert -0.05 < table["closest.l_hand.r_hand_m"].iloc[0] < 0.01  # a clap: the hands meet (pressed: negative)
+
+
+def test_an_existing_scheduler_by_address_with_takes_sent_as_bytes(client, tmp_path):
+    inputs = [str(corpus_dir() / "asfamc"), str(corpus_dir() / "bvh" / "mae_wave")]
+    r = subprocess.run([sys.executable, "-m", "spherebody.cli", "batch", *inputs, "-o", str(tmp_path), "--scheduler", client.scheduler.address, "--send", "bytes"],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr[-2000:]
+    table = pd.read_parquet(tmp_path / "takes.parquet")
+    assert list(table["take"]) == [s.name for s in batch.find_takes(inputs)] and (table["status"] == "ok").all()
+    r = subprocess.run([sys.executable, "-m", "spherebody.cli", "batch", *inputs, "-o", str(tmp_path / "x"), "--scheduler", "tcp://127.0.0.1:9"],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and "cannot connect" in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr

@@ -33,7 +33,7 @@ def cmd_batch(args: argparse.Namespace) -> int:
         from distributed import Client
 
         try:
-            client = Client(args.scheduler, timeout="20s")
+            client = Client(args.scheduler, timeout="10s")
         except (OSError, TimeoutError) as e:
             raise UsageError(f"--scheduler {args.scheduler}: cannot connect ({e})") from None
     try:
