@@ -110,3 +110,10 @@ def test_render_errors_are_one_line(tmp_path):
     (tmp_path / "bad.json").write_text('{"format": ')
     one_line_error(run("render", "--camera", tmp_path / "bad.json", "-o", tmp_path / "x.png"), "bad.json:1:")
     assert not (tmp_path / "x.png").exists()
+
+
+def test_version_and_counts_in_the_right_number(tmp_path):
+    r = run("--version")
+    assert r.returncode == 0 and r.stdout.strip() == f"spherebody {sb.__version__}"
+    r = run("export-html", "-o", str(tmp_path / "rest.html"))
+    assert r.returncode == 0 and ": 1 body, 1 frame;" in r.stdout, r.stdout

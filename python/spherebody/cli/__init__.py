@@ -34,7 +34,10 @@ COMMANDS = (body, pose, angles, contacts, render, capture, animate, laban, fit, 
 
 
 def parser() -> argparse.ArgumentParser:
+    from .. import __version__
+
     p = argparse.ArgumentParser(prog="spherebody", description="Sphere-and-segment human body model.")
+    p.add_argument("--version", action="version", version=f"spherebody {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
     for command in COMMANDS:
         command.add_parser(sub)

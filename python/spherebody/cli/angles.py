@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .._text import count
 from .._core import Error, Motion, Pose
 from ..takes import UsageError
 from .common import add_take_options, body_of, refuse_overwrite_of_input, take_of
@@ -54,7 +55,7 @@ def cmd_angles(args: argparse.Namespace) -> int:
     if args.output:
         refuse_overwrite_of_input(args.output, [p for p in (args.take, args.asf, args.model, args.map) if p])
         n = write_csv(args.output, body, rotations, frame_time_s)
-        print(f"wrote {args.output}: {n} frames x {len(names)} angles (degrees)")
+        print(f"wrote {args.output}: {count(n, 'frame')} x {count(len(names), 'angle')} (degrees)")
     else:
         lo, hi = np.nanmin(table, 0), np.nanmax(table, 0)
         for name, a, b in zip(names, lo, hi):

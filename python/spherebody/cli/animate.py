@@ -6,6 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from .._text import count
 from ..takes import UsageError
 from .common import MODES, add_env_option, add_take_options, environment, refuse_overwrite_of_input, size, take_of
 
@@ -53,12 +54,12 @@ def cmd_animate(args: argparse.Namespace) -> int:
         )
     except ValueError as e:
         raise UsageError(str(e)) from None
-    print(f"{motion.name}: {take.n_joints_in_file} joints, {take.n_frames_in_file} frames; rig {take.rig}, scale {take.scale:.3f}")
+    print(f"{motion.name}: {count(take.n_joints_in_file, 'joint')}, {count(take.n_frames_in_file, 'frame')}; rig {take.rig}, scale {take.scale:.3f}")
     for w in video.warnings:
         print(f"spherebody: warning: {w}", file=sys.stderr)
     if take.unmapped_segments:
         print(f"segments without a joint in the file (follow their parent): {', '.join(take.unmapped_segments)}")
-    print(f"wrote {video.path} ({video.frames} frames at {video.fps:g} fps)")
+    print(f"wrote {video.path} ({count(video.frames, 'frame')} at {video.fps:g} fps)")
     if video.contacts_path:
         print(f"wrote {video.contacts_path}")
     return 0

@@ -8,6 +8,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from .._text import count
 from ..takes import UsageError
 
 
@@ -19,6 +20,11 @@ def _pair(text: str) -> tuple[str, str]:
 
 
 def cmd_batch(args: argparse.Namespace) -> int:
+    try:
+        import distributed  # noqa: F401
+        import pyarrow  # noqa: F401
+    except ImportError as e:
+        raise UsageError(f"batch needs Dask and pyarrow: pip install 'spherebody[batch]' ({e})") from None
     from .. import batch
 
     if not batch.find_takes(args.inputs):
@@ -42,7 +48,7 @@ def cmd_batch(args: argparse.Namespace) -> int:
         if client is not None:
             client.close()
     print(summary(table))
-    print(f"wrote {out / 'takes.parquet'}: {len(table)} takes x {table.shape[1]} measures; per-frame tables in {out / 'frames'}")
+    print(f"wrote {out / 'takes.parquet'}: {count(len(table), 'take')} x {count(table.shape[1], 'measure')}; per-frame tables in {out / 'frames'}")
     return 0 if len(table) == 0 or (table["status"] == "ok").any() else 1
 
 
@@ -51,12 +57,12 @@ def summary(table) -> str:
     if len(table) == 0:
         return "no takes"
     ok = table[table["status"] == "ok"]
-    lines = [f"{len(table)} takes: {len(ok)} measured, {len(table) - len(ok)} failed"]
+    lines = [f"{count(len(table), 'take')}: {len(ok)} measured, {len(table) - len(ok)} failed"]
     for _, r in table[table["status"] != "ok"].head(10).iterrows():
         lines.append(f"  failed: {r['take']}: {r['error']}")
     if len(ok):
         frames = int(ok["frames"].sum())
-        lines.append(f"{frames} frames, {float(ok['duration_s'].sum()):.1f} s of motion")
+        lines.append(f"{count(frames, 'frame')}, {float(ok['duration_s'].sum()):.1f} s of motion")
         if "contact_frames" in ok:
             c = ok["contact_frames"].dropna()
             lines.append(f"contacts in {100 * float(c.mean()):.1f} % of frames on average; most: {ok.loc[c.idxmax(), 'take']} ({100 * float(c.max()):.1f} %)" if len(c) else "no body takes")

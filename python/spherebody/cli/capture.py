@@ -9,6 +9,7 @@ import argparse
 import json
 from pathlib import Path
 
+from .._text import count
 from .._core import Motion
 from .._files import write_atomic
 from ..takes import UNITS, UsageError, load_animation
@@ -19,7 +20,7 @@ def _c3d(path: Path) -> int:
     from ..markers import load_c3d
 
     m = load_c3d(path)
-    print(f"{path}: C3D, {len(m.labels)} markers, {m.n_frames} frames at {m.rate_hz:g} Hz ({m.n_frames / m.rate_hz:.2f} s), units {m.units} (given in metres)")
+    print(f"{path}: C3D, {count(len(m.labels), 'marker')}, {count(m.n_frames, 'frame')} at {m.rate_hz:g} Hz ({m.n_frames / m.rate_hz:.2f} s), units {m.units} (given in metres)")
     for label, miss in zip(m.labels, m.missing_fraction()):
         print(f"  {label}" + (f"  (missing {miss:.0%})" if miss > 0 else ""))
     return 0
@@ -76,7 +77,7 @@ def _score(args: argparse.Namespace, path: Path) -> int:
     p = score.perform(body, untangle=args.untangle)
     errors = np.array([c["error_deg"] for c in p["checks"]])
     n = len(p["rotations_wxyz"])
-    print(f"{path}: a Labanotation score, {len(score.movements())} symbols, {score.duration_s:.2f} s; performed in {n} frames at {1 / p['frame_time_s']:g} fps")
+    print(f"{path}: a Labanotation score, {count(len(score.movements()), 'symbol')}, {score.duration_s:.2f} s; performed in {count(n, 'frame')} at {1 / p['frame_time_s']:g} fps")
     if len(errors):
         print(f"direction symbols: {len(errors)}, {np.mean(errors <= 10):.0%} reached within 10° (median {np.median(errors):.1f}°, most {errors.max():.1f}°)")
     print(f"frames clamped to the stops: {p['clamped_frames']}; untangled: {p['untangled_frames']}; held back where parts met: {p['held_frames']}")
@@ -107,7 +108,7 @@ def cmd_capture(args: argparse.Namespace) -> int:
         for w in capture.warnings:
             print(f"warning: {w}")
     kind = "BVH" if capture is not None else "ASF/AMC"
-    print(f"{path}: {kind}, {anim.n_joints} joints, {anim.n_frames} frames at {1 / anim.frame_time_s:.1f} Hz ({anim.n_frames * anim.frame_time_s:.2f} s)")
+    print(f"{path}: {kind}, {count(anim.n_joints, 'joint')}, {count(anim.n_frames, 'frame')} at {1 / anim.frame_time_s:.1f} Hz ({anim.n_frames * anim.frame_time_s:.2f} s)")
     print(_units_line(args, capture, anim))
     body = body_of(args)
     mapping = load_map(args.map, body) if args.map else None
@@ -152,7 +153,7 @@ def _write_motion(args: argparse.Namespace, body, r, path: Path) -> None:
     except ValueError as e:
         raise UsageError(str(e)) from None
     motion.save(args.output)
-    print(f"wrote {args.output}: {motion.n_frames} frames at {1 / motion.frame_time_s:g} Hz on {body.name} (rig {r.rig})")
+    print(f"wrote {args.output}: {count(motion.n_frames, 'frame')} at {1 / motion.frame_time_s:g} Hz on {body.name} (rig {r.rig})")
 
 
 def add_parser(sub) -> None:

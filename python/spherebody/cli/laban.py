@@ -8,6 +8,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from .._text import count
 from .._files import write_atomic
 from ..takes import UsageError
 from .common import MODES, add_body_options, add_take_options, add_untangle_option, body_of, refuse_overwrite_of_input, size, take_of
@@ -33,14 +34,14 @@ def _perform(args, score, out: Path) -> None:
         from .._core import Motion
 
         Motion(take.body, take.rotations_wxyz, frame_time_s=take.frame_time_s, translations=take.translations).save(out)
-        print(f"wrote {out}: {len(take.rotations_wxyz)} frames at {1 / take.frame_time_s:g} fps (spherebody.motion)")
+        print(f"wrote {out}: {count(len(take.rotations_wxyz), 'frame')} at {1 / take.frame_time_s:g} fps (spherebody.motion)")
     elif suffix in (".html", ".htm"):
         from ..viewer import scene_of
         from ..viewer.page import standalone_html
 
         scene = scene_of([take])  # a performed take carries its score: the staff is drawn beside it
         write_atomic(out, standalone_html(scene.encode()))
-        print(f"wrote {out}: the figure beside its score, {scene.n_frames} frames; open it in a browser")
+        print(f"wrote {out}: the figure beside its score, {count(scene.n_frames, 'frame')}; open it in a browser")
     else:
         from ..animate import render_video
 
@@ -51,7 +52,7 @@ def _perform(args, score, out: Path) -> None:
             take.body, take.rotations_wxyz, take.frame_time_s, out, translations=take.translations, mode=args.mode, view=args.view,
             size=(width, height), slow=args.slow, progress=sys.stderr.isatty(), contacts=not args.no_contacts,
         )
-        print(f"wrote {video.path} ({video.frames} frames at {video.fps:g} fps{f', {args.slow:g}× slower' if args.slow != 1 else ''})")
+        print(f"wrote {video.path} ({count(video.frames, 'frame')} at {video.fps:g} fps{f', {args.slow:g}× slower' if args.slow != 1 else ''})")
         if video.contacts_path:
             print(f"wrote {video.contacts_path}")
 
@@ -97,7 +98,7 @@ def cmd_transcribe(args: argparse.Namespace) -> int:
         print(take.note, file=sys.stderr)
     score, angles = transcribe_take(take, like=like, title=args.title or Path(args.take).stem)
     moved = [m for m in score.movements() if m["measure"] > 0]
-    print(f"{Path(args.take).name}: {len(moved)} symbols after the starting position, {score.duration_s:.2f} s")
+    print(f"{Path(args.take).name}: {count(len(moved), 'symbol')} after the starting position, {score.duration_s:.2f} s")
     if angles:
         print(f"the parts were {sorted(angles)[len(angles) // 2]:.0f}° (median), {max(angles):.0f}° (most) from the directions written")
     if like is not None:

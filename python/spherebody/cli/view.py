@@ -6,6 +6,7 @@ import argparse
 import time
 from pathlib import Path
 
+from .._text import count
 from ..takes import UNITS, UsageError
 from .common import add_env_option, add_untangle_option
 
@@ -37,7 +38,7 @@ def cmd_view(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     scene = _scene(args)
     server = ViewServer(scene, host=args.host, port=args.port)
-    print(f"{len(scene.bodies)} bod{'y' if len(scene.bodies) == 1 else 'ies'}, {scene.n_frames} frames at {1 / scene.frame_time_s:g} Hz; ready in {time.perf_counter() - start:.2f} s")
+    print(f"{count(len(scene.bodies), 'body')}, {count(scene.n_frames, 'frame')} at {1 / scene.frame_time_s:g} Hz; ready in {time.perf_counter() - start:.2f} s")
     print(f"spherebody viewer: {server.url}", flush=True)
     if not args.no_browser:
         _open(server.url)
@@ -61,7 +62,7 @@ def cmd_export_html(args: argparse.Namespace) -> int:
         raise UsageError(f"{out}: is an input; choose another output")
     scene = _scene(args)
     write_atomic(out, standalone_html(scene.encode()))
-    print(f"wrote {out} ({out.stat().st_size / 1e6:.1f} MB): {len(scene.bodies)} bodies, {scene.n_frames} frames; open it in a browser")
+    print(f"wrote {out} ({out.stat().st_size / 1e6:.1f} MB): {count(len(scene.bodies), 'body')}, {count(scene.n_frames, 'frame')}; open it in a browser")
     return 0
 
 
