@@ -124,7 +124,7 @@ def on_body(
             try:
                 r = retarget(body, anim, mapping=mapping, up=up, untangle=untangle)
             except ValueError as e:
-                if strict or mapping:
+                if strict or mapping or isinstance(e, Error):  # the core's errors are the file's fault
                     raise
                 note = f"{path.name}: {e}; drawing the file's own skeleton as spheres (--skeleton)"
                 body, r = skeleton_motion(anim, up=up)

@@ -1,28 +1,38 @@
-//! Core errors → Python exceptions: `spherebody.Error` and its subclasses.
+//! Core errors → Python exceptions: `spherebody.Error` and its subclasses, defined in Python
+//! (`spherebody/_errors.py`) so each is also the standard exception it is a kind of
+//! (`UnknownNameError` a `KeyError`, `FileError` an `OSError`, the others `ValueError`s).
 
-use pyo3::create_exception;
-use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
+use pyo3::types::PyType;
 use spherebody_core::Error as CoreError;
 
-create_exception!(spherebody, Error, PyException, "Base class of every spherebody error.");
-create_exception!(spherebody, ModelError, Error, "A model that is structurally wrong (the message names the JSON path).");
-create_exception!(spherebody, ParseError, Error, "A file or text that is not in the expected format (file:line:column or JSON path).");
-create_exception!(spherebody, UnknownNameError, Error, "A segment, joint or level name that is not in the model; lists the valid names.");
-create_exception!(spherebody, PoseError, Error, "A pose that cannot be resolved.");
-create_exception!(spherebody, ArgumentError, Error, "An argument of the wrong shape or value.");
-create_exception!(spherebody, FileError, Error, "A file that could not be read or written.");
+const NAMES: [&str; 7] = ["Error", "ModelError", "ParseError", "UnknownNameError", "PoseError", "ArgumentError", "FileError"];
+
+fn class(py: Python<'_>, name: &str) -> PyResult<Py<PyType>> {
+    static MODULE: PyOnceLock<Py<PyModule>> = PyOnceLock::new();
+    let module = MODULE.get_or_try_init(py, || py.import("spherebody._errors").map(|m| m.unbind()))?;
+    Ok(module.bind(py).getattr(name)?.cast_into::<PyType>()?.unbind())
+}
+
+fn raise(name: &str, msg: String) -> PyErr {
+    Python::attach(|py| match class(py, name) {
+        Ok(cls) => PyErr::from_type(cls.into_bound(py), msg),
+        Err(e) => e,
+    })
+}
 
 pub fn to_py(e: CoreError) -> PyErr {
     let msg = e.to_string();
-    match e {
-        CoreError::Model { .. } => ModelError::new_err(msg),
-        CoreError::Parse { .. } => ParseError::new_err(msg),
-        CoreError::UnknownName { .. } => UnknownNameError::new_err(msg),
-        CoreError::Pose(_) => PoseError::new_err(msg),
-        CoreError::Value(_) => ArgumentError::new_err(msg),
-        CoreError::Io { .. } => FileError::new_err(msg),
-    }
+    let name = match e {
+        CoreError::Model { .. } => "ModelError",
+        CoreError::Parse { .. } => "ParseError",
+        CoreError::UnknownName { .. } => "UnknownNameError",
+        CoreError::Pose(_) => "PoseError",
+        CoreError::Value(_) => "ArgumentError",
+        CoreError::Io { .. } => "FileError",
+    };
+    raise(name, msg)
 }
 
 /// `?`-friendly conversion for core results.
@@ -37,17 +47,12 @@ impl<T> IntoPy<T> for Result<T, CoreError> {
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    let py = m.py();
-    m.add("Error", py.get_type::<Error>())?;
-    m.add("ModelError", py.get_type::<ModelError>())?;
-    m.add("ParseError", py.get_type::<ParseError>())?;
-    m.add("UnknownNameError", py.get_type::<UnknownNameError>())?;
-    m.add("PoseError", py.get_type::<PoseError>())?;
-    m.add("ArgumentError", py.get_type::<ArgumentError>())?;
-    m.add("FileError", py.get_type::<FileError>())?;
+    for name in NAMES {
+        m.add(name, class(m.py(), name)?)?;
+    }
     Ok(())
 }
 
 pub fn arg_err(msg: impl Into<String>) -> PyErr {
-    ArgumentError::new_err(msg.into())
+    raise("ArgumentError", msg.into())
 }
