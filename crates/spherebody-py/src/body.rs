@@ -17,6 +17,10 @@ use spherebody_core::model::{summary::summary, BodyModel, Direction, JointKind, 
 use std::path::PathBuf;
 use std::sync::Arc;
 
+/// A human body model: a tree of rigid segments joined by joints, each segment the union of
+/// overlapping spheres, at one or more levels of detail. `Body.default()` is the reference
+/// adult (sex, stature, mass or percentiles); `Body.load(path)` a model file. It poses
+/// (`forward`, `forward_batch`), reads anatomical angles, checks stops and untangles.
 #[pyclass(name = "Body", module = "spherebody._core", frozen)]
 pub struct PyBody {
     pub model: Arc<BodyModel>,

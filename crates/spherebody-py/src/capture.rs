@@ -10,6 +10,8 @@ use spherebody_core::capture::animation::Animation;
 use spherebody_core::io::files::{read_text_lossy, write_atomic};
 use std::path::PathBuf;
 
+/// A BVH file as it is: the skeleton's joints, offsets and channels, and every frame's channel
+/// values in the file's own units; written back exactly (`to_bvh`), or made an `Animation`.
 #[pyclass(name = "Capture", module = "spherebody._core", frozen)]
 pub struct PyCapture {
     pub capture: Capture,

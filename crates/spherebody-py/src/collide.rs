@@ -79,7 +79,7 @@ fn options(margin_m: f64, tolerance_m: f64, include_adjacent: bool, include_rest
     Ok(Options { margin_m, tolerance_m, include_adjacent, include_rest_overlaps })
 }
 
-/// Contacts of one moment, with what names them.
+/// The contacts of one moment, with what names them (parts, subparts, directions, depth).
 #[pyclass(name = "Contacts", module = "spherebody._core", frozen)]
 pub struct PyContacts {
     contacts: Vec<Contact>,
@@ -126,6 +126,14 @@ fn contact_dicts<'py>(py: Python<'py>, contacts: &[Contact], names: &Names) -> P
 
 #[pymethods]
 impl PyContacts {
+    fn __repr__(&self) -> String {
+        format!("<spherebody.Contacts: {} contacts>", self.contacts.len())
+    }
+
+    fn _repr_html_<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        slf.py().import("spherebody._reprs")?.call_method1("contacts_html", (slf,))
+    }
+
     fn __len__(&self) -> usize {
         self.contacts.len()
     }
@@ -201,7 +209,8 @@ pub fn contacts(
     Ok(PyContacts { contacts: collide(&posed, &env, &opts), models: states.iter().map(|s| s.model_arc()).collect(), levels, bodies, env, t_s })
 }
 
-/// Contacts over a motion, with its timeline.
+/// Contacts over a motion, frame by frame, with its timeline of touches and the closest
+/// approach of chosen pairs.
 #[pyclass(name = "MotionContacts", module = "spherebody._core", frozen)]
 pub struct PyMotionContacts {
     frames: Vec<Vec<Contact>>,
@@ -224,6 +233,15 @@ impl PyMotionContacts {
 
 #[pymethods]
 impl PyMotionContacts {
+    fn __repr__(&self) -> String {
+        let touching = self.frames.iter().filter(|f| !f.is_empty()).count();
+        format!("<spherebody.MotionContacts: {} frames, {} with contacts, {} events>", self.frames.len(), touching, self.events.len())
+    }
+
+    fn _repr_html_<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        slf.py().import("spherebody._reprs")?.call_method1("motion_contacts_html", (slf,))
+    }
+
     #[getter]
     fn n_frames(&self) -> usize {
         self.frames.len()

@@ -29,6 +29,8 @@ fn format_named(name: &str) -> PyResult<Format> {
     }
 }
 
+/// A Labanotation score: staff, columns and symbols, read and written as MAE XML or
+/// LabanotationSuite JSON; performed by a body (`perform`), drawn (`svg`), compared.
 #[pyclass(name = "Score", module = "spherebody._core", frozen)]
 pub struct PyScore {
     pub score: Score,

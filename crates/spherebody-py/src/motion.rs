@@ -14,6 +14,8 @@ use spherebody_core::Pose;
 use std::path::PathBuf;
 use std::sync::Arc;
 
+/// A take on a body: per frame, joint rotations (and translations, twists) and the frame
+/// time; read and written as the project's motion JSON.
 #[pyclass(name = "Motion", module = "spherebody._core", frozen)]
 pub struct PyMotion {
     model: Arc<BodyModel>,
@@ -22,6 +24,15 @@ pub struct PyMotion {
 
 #[pymethods]
 impl PyMotion {
+    fn __repr__(&self) -> String {
+        let m = &self.motion;
+        format!("<spherebody.Motion on '{}': {} frames at {:.4} s ({:.2} s)>", self.model.name, m.n_frames, m.frame_time_s, m.n_frames as f64 * m.frame_time_s)
+    }
+
+    fn _repr_html_<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        slf.py().import("spherebody._reprs")?.call_method1("motion_html", (slf,))
+    }
+
     /// A motion from arrays: `rotations_wxyz` (N, J, 4) parent-relative, optional
     /// `translations` (N, J, 3) and `twist_rad` (N, S); `template` gives the reference and
     /// its placement.

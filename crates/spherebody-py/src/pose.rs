@@ -13,6 +13,9 @@ use glam::{DQuat, DVec3};
 use std::path::PathBuf;
 use std::sync::Arc;
 
+/// One posture of a body: a rotation per joint (parent-relative, or against any frame), the
+/// reference segment and where it is placed, free-joint translations and segment twists.
+/// Set joints by anatomical angles (`set("l_knee", flexion_deg=60)`) or rotations.
 #[pyclass(name = "Pose", module = "spherebody._core")]
 #[derive(Clone)]
 pub struct PyPose {

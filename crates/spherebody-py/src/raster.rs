@@ -8,6 +8,8 @@ use spherebody_core::io::png_out::{encode_png, save_png};
 use spherebody_core::raster::camera::{Camera, Projection};
 use std::path::PathBuf;
 
+/// A pinhole (perspective) or orthographic camera with its picture size: `look_at`, or
+/// `from_matrices` (K, R, t), or registered from 2D–3D points (`register`).
 #[pyclass(name = "Camera", module = "spherebody._core", frozen)]
 #[derive(Clone)]
 pub struct PyCamera {

@@ -13,6 +13,9 @@ use spherebody_core::tree::window_mask;
 use spherebody_core::{JointFrame, State};
 use std::sync::Arc;
 
+/// A posed body: every segment's world transform and every sphere in the world, updated
+/// incrementally from a Pose (`update`). Names points, lists stop violations; in a notebook
+/// it shows as a picture (`_repr_png_`).
 #[pyclass(name = "State", module = "spherebody._core")]
 pub struct PyState {
     model: Arc<BodyModel>,
@@ -49,6 +52,20 @@ impl PyState {
 
 #[pymethods]
 impl PyState {
+    fn __repr__(&self) -> String {
+        let level = &self.model.levels[self.state.level()].name;
+        format!("<spherebody.State of '{}': {} segments, {} spheres ({level})>", self.model.name, self.model.n_segments(), self.state.spheres.len())
+    }
+
+    /// The posed body drawn (notebooks show it): `spherebody._reprs.state_png`.
+    fn _repr_png_<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        slf.py().import("spherebody._reprs")?.call_method1("state_png", (slf,))
+    }
+
+    fn _repr_html_<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        slf.py().import("spherebody._reprs")?.call_method1("state_html", (slf,))
+    }
+
     /// Updates for `pose` (restricted to a logical window of segment names if given).
     /// Only what changed since the previous update is recomputed unless `full`.
     #[pyo3(signature = (pose, *, window = None, full = false))]
