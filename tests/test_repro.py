@@ -236,3 +236,22 @@ def test_export_html_with_no_motion_and_takes_with_no_contacts(tmp_path):
     assert "no contacts" in cli("contacts", still).stdout
     r = cli("export-html", still, "-o", tmp_path / "still.html")
     assert r.returncode == 0 and "3 frames" in r.stdout, r.stderr
+
+
+def test_capture_o_memory_goes_with_the_output_not_many_times_it(tmp_path):
+    # The repro was a 200 MB BVH peaking at 3.9 GB; here 20 MB of the CMU take repeated. Before
+    # the chunked retargeting this peaked near 17x its output, now about 7x (plus Python's base).
+    head, motion = (corpus_dir() / "bvh" / "cmu_01_01.bvh").read_text().split("MOTION\n", 1)
+    lines = motion.splitlines()
+    frames = [l for l in lines[2:] if l.strip()]
+    reps = 20_000_000 // sum(len(l) + 1 for l in frames) + 1
+    big = tmp_path / "big.bvh"
+    big.write_text(head + f"MOTION\nFrames: {reps * len(frames)}\n{lines[1]}\n" + ("\n".join(frames) + "\n") * reps)
+    out = tmp_path / "big.json"
+    probe = ("import resource, subprocess, sys; r = subprocess.run([sys.executable, '-m', 'spherebody.cli', 'capture', sys.argv[1], '-o', sys.argv[2]], "
+             "capture_output=True); print(r.returncode, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)")
+    r = subprocess.run([sys.executable, "-c", probe, str(big), str(out)], capture_output=True, text=True, timeout=300)
+    code, peak_kb = map(int, r.stdout.split())
+    assert code == 0 and out.is_file(), r.stderr
+    out_mb, peak_mb = out.stat().st_size / 1e6, peak_kb / 1e3
+    assert peak_mb < 250 + 10 * out_mb, (peak_mb, out_mb)
