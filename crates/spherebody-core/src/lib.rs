@@ -13,6 +13,7 @@ pub mod error;
 pub mod io;
 pub mod kinematics;
 pub mod limits;
+mod linalg;
 pub mod laban;
 pub mod model;
 pub mod naming;

@@ -202,7 +202,7 @@ impl Limb {
                 for (k, row) in m.iter_mut().enumerate() {
                     row[k] += lambda * (1.0 + row[k]);
                 }
-                let Some(step) = solve4(m, jtr.map(|v| -v)) else { break };
+                let Some(step) = crate::linalg::solve(m, jtr.map(|v| -v)) else { break };
                 let mut xn = [x[0] + step[0], x[1] + step[1], x[2] + step[2], x[3] + step[3]];
                 let mut fnew = f.clone();
                 set(&mut fnew, &xn);
@@ -278,27 +278,3 @@ impl Head {
     }
 }
 
-/// Solves the 4 × 4 system `m x = v` by Gaussian elimination with partial pivoting.
-fn solve4(mut m: [[f64; 4]; 4], mut v: [f64; 4]) -> Option<[f64; 4]> {
-    for c in 0..4 {
-        let p = (c..4).max_by(|&i, &j| m[i][c].abs().total_cmp(&m[j][c].abs()))?;
-        if m[p][c].abs() < 1e-300 {
-            return None;
-        }
-        m.swap(c, p);
-        v.swap(c, p);
-        for r in c + 1..4 {
-            let f = m[r][c] / m[c][c];
-            for k in c..4 {
-                m[r][k] -= f * m[c][k];
-            }
-            v[r] -= f * v[c];
-        }
-    }
-    let mut x = [0.0; 4];
-    for c in (0..4).rev() {
-        let s: f64 = (c + 1..4).map(|k| m[c][k] * x[k]).sum();
-        x[c] = (v[c] - s) / m[c][c];
-    }
-    Some(x)
-}

@@ -233,7 +233,7 @@ fn refine(mut x: [f64; 10], rot: DMat3, world: &[DVec3], pixels: &[DVec2]) -> [f
             for (i, row) in a.iter_mut().enumerate() {
                 row[i] *= 1.0 + lambda;
             }
-            let Some(step) = solve(a, jtr.map(|v| -v)) else { break };
+            let Some(step) = crate::linalg::solve(a, jtr.map(|v| -v)) else { break };
             let y: [f64; 10] = std::array::from_fn(|k| x[k] + step[k]);
             residuals(&y, rot, world, pixels, &mut trial);
             let c: f64 = trial.iter().map(|v| v * v).sum();
@@ -253,30 +253,6 @@ fn refine(mut x: [f64; 10], rot: DMat3, world: &[DVec3], pixels: &[DVec2]) -> [f
         }
     }
     x
-}
-
-/// Solves a 10×10 system by Gaussian elimination with partial pivoting.
-fn solve(mut a: [[f64; 10]; 10], mut b: [f64; 10]) -> Option<[f64; 10]> {
-    for c in 0..10 {
-        let p = (c..10).max_by(|i, j| a[*i][c].abs().total_cmp(&a[*j][c].abs()))?;
-        if a[p][c].abs() < 1e-300 {
-            return None;
-        }
-        a.swap(c, p);
-        b.swap(c, p);
-        for r in c + 1..10 {
-            let f = a[r][c] / a[c][c];
-            for k in c..10 {
-                a[r][k] -= f * a[c][k];
-            }
-            b[r] -= f * b[c];
-        }
-    }
-    let mut x = [0.0; 10];
-    for r in (0..10).rev() {
-        x[r] = (b[r] - (r + 1..10).map(|k| a[r][k] * x[k]).sum::<f64>()) / a[r][r];
-    }
-    Some(x)
 }
 
 #[cfg(test)]
