@@ -34,7 +34,6 @@ from typing import Any, Iterable, Sequence
 
 import numpy as np
 
-from ._files import temp_beside
 
 TAKE_SUFFIXES = (".bvh", ".amc", ".c3d", ".json", ".laban", ".xml")
 FORMAT_VERSION = 1  # of the rows: part of the content hash, so a change reruns every take
@@ -89,9 +88,12 @@ def find_takes(inputs: Iterable[str | os.PathLike]) -> list[Source]:
             continue
         seen.add(p)
         suffix = p.suffix.lower()
-        if suffix == ".json" and not (is_score(p) or _is_motion(p)):
-            continue
-        kind = {".bvh": "bvh", ".amc": "amc", ".c3d": "c3d", ".json": "score" if is_score(p) else "motion"}.get(suffix, "score")
+        if suffix == ".json":
+            kind = "score" if is_score(p) else "motion" if _is_motion(p) else None
+            if kind is None:
+                continue
+        else:
+            kind = {".bvh": "bvh", ".amc": "amc", ".c3d": "c3d"}.get(suffix, "score")
         asf = _asf_of(p) if kind == "amc" else None
         takes.append(Source(str(p), kind, str(p), None if asf is None else str(asf)))
     return takes
@@ -148,21 +150,27 @@ def measure(src: Source, options: Options) -> dict[str, Any]:
                 _measure_motion(path, asf, src, options, row, frames, media, Path(tmp))
     except (Error, UsageError, OSError, ValueError) as e:
         row.update(status="failed", error=str(e).splitlines()[0] if str(e) else type(e).__name__)
-        frames = {}
+        frames, media = {}, {}
     except Exception as e:  # a bug of ours: still a row, named as such
         row.update(status="failed", error=f"internal error: {type(e).__name__}: {str(e).splitlines()[0] if str(e) else ''}")
         frames, media = {}, {}
     row["seconds"] = round(time.perf_counter() - t0, 3)
-    return {"row": row, "frames": _parquet_bytes(frames) if frames else b"", "media": media}
+    return {"row": row, "frames": _frames_parquet(frames) if frames else b"", "media": media}
 
 
-def _parquet_bytes(frames: dict[str, np.ndarray]) -> bytes:
+def _frames_parquet(frames: dict[str, np.ndarray]) -> bytes:
     """The per-frame table as Parquet, made on the worker (the client only writes it)."""
+    import pyarrow as pa
+
+    n = len(next(iter(frames.values())))
+    return _parquet_bytes(pa.table({"frame": np.arange(n, dtype=np.int32), **frames}))
+
+
+def _parquet_bytes(table) -> bytes:
+    """A pyarrow table as the bytes of a Parquet file."""
     import pyarrow as pa
     import pyarrow.parquet as pq
 
-    n = len(next(iter(frames.values())))
-    table = pa.table({"frame": np.arange(n, dtype=np.int32), **frames})
     sink = pa.BufferOutputStream()
     pq.write_table(table, sink, compression="zstd")
     return sink.getvalue().to_pybytes()
@@ -309,8 +317,6 @@ def run(paths: Sequence[str | os.PathLike] | Iterable[str], *, out: str | os.Pat
     "bytes" or "auto" (bytes when the cluster is not local). A script that starts the local
     cluster must do so under ``if __name__ == "__main__":`` (its workers are spawned processes
     that import the script)."""
-    import pandas as pd
-
     options = options or Options()
     sources = find_takes(paths)
     for s in sources:
@@ -442,7 +448,7 @@ def _clean(folder: Path) -> None:
     """Temporary records left by a run that was killed (its process is gone)."""
     from ._files import alive
 
-    for tmp in (p for d in ("done", "frames", "media") for p in (folder / d).glob(".*.tmp")):
+    for tmp in (p for d in (".", "done", "frames", "media") for p in (folder / d).glob(".*.tmp")):
         pid = tmp.name.rsplit(".", 2)[-2]
         if pid.isdigit() and not alive(int(pid)):
             tmp.unlink(missing_ok=True)
@@ -467,16 +473,8 @@ def _table(sources: list[Source], folder: Path):
 
 def _write_parquet(table, path: Path) -> None:
     import pyarrow as pa
-    import pyarrow.parquet as pq
 
-    t = pa.Table.from_pandas(table, preserve_index=False).replace_schema_metadata(None)
-    tmp = temp_beside(path)
-    try:
-        pq.write_table(t, tmp, compression="zstd")
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
+    _replace(path, _parquet_bytes(pa.Table.from_pandas(table, preserve_index=False).replace_schema_metadata(None)))
 
 
 class _Bar:
