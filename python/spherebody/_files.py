@@ -13,8 +13,6 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-MAX_JSON_DEPTH = 128  # the core's limit (crates/spherebody-core/src/limits.rs), serde_json's own
-
 
 def temp_beside(target: Path, suffix: str = ".tmp") -> Path:
     """A new empty file beside ``target`` to write and then ``os.replace`` onto it, with the
@@ -75,8 +73,9 @@ def read_json(path: str | os.PathLike[str]) -> Any:
 
 
 def loads_json(data: bytes | str, origin: str) -> Any:
-    """JSON text's value; bad JSON, bytes that are not UTF-8 and nesting deeper than the core
-    accepts (``MAX_JSON_DEPTH``, serde_json's limit) are each a ParseError naming ``origin``."""
+    """JSON text's value; bad JSON, bytes that are not UTF-8 and nesting deeper than Python's
+    reader goes (about a thousand levels; the core's own readers stop at 128) are each a
+    ParseError naming ``origin``."""
     import json
 
     from ._core import ParseError
@@ -91,4 +90,4 @@ def loads_json(data: bytes | str, origin: str) -> Any:
     except json.JSONDecodeError as e:
         raise ParseError(f"{origin}:{e.lineno}:{e.colno}: not JSON: {e.msg}") from None
     except RecursionError:
-        raise ParseError(f"{origin}: nested more than {MAX_JSON_DEPTH} levels deep") from None
+        raise ParseError(f"{origin}: nested more than Python's JSON reader allows") from None

@@ -7,7 +7,8 @@
 pub const MAX_JOINTS: usize = 1_000;
 /// Frames of a take (BVH, AMC, motion JSON): 4.6 hours at 120 Hz.
 pub const MAX_FRAMES: usize = 2_000_000;
-/// Nesting of a JSON document (serde_json's own recursion limit; the Python side matches).
+/// Nesting of a JSON document the core reads: serde_json's own recursion limit, stated here
+/// (the Python-side readers, camera JSON and format sniffing, stop near Python's recursion limit).
 pub const MAX_JSON_DEPTH: usize = 128;
 /// Vertices, or triangles, of a mesh (OBJ, STL, PLY).
 pub const MAX_MESH_ELEMENTS: usize = 20_000_000;
