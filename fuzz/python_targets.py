@@ -12,7 +12,7 @@ its seeds, their mutations and whatever ``make fuzz`` grew in ``target/fuzz-corp
 from __future__ import annotations
 
 import json
-import os
+import sys
 import tempfile
 from pathlib import Path
 from typing import Callable
@@ -24,13 +24,11 @@ from spherebody._files import loads_json
 from spherebody.cameras import camera_from_dict
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "tests"))
+from conftest import corpus_dir  # noqa: E402  (where the tests find the shared corpus)
+
 AMC_SEPARATOR = b"\n#--- AMC ---\n"  # as crates/spherebody-fuzz/src/targets.rs
 _BODY: sb.Body | None = None
-
-
-def corpus_dir() -> Path:
-    env = os.environ.get("SPHEREBODY_CORPUS")
-    return Path(env) if env else ROOT.parent / "shared" / "corpus"
 
 
 def body() -> sb.Body:
