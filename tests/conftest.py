@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import subprocess
 import sys
 from pathlib import Path
 
@@ -21,6 +22,22 @@ def corpus_dir() -> Path:
     repository. Missing data fails the tests that need it (never a silent skip)."""
     env = os.environ.get("SPHEREBODY_CORPUS")
     return Path(env) if env else Path(__file__).resolve().parents[2] / "shared" / "corpus"
+
+def cli(*args, timeout: float = 600, cwd=None) -> subprocess.CompletedProcess:
+    """``spherebody ARGS...`` run as a user runs it, in this interpreter's environment."""
+    return subprocess.run([sys.executable, "-m", "spherebody.cli", *map(str, args)], capture_output=True, text=True, timeout=timeout, cwd=cwd)
+
+
+def one_line_error(r: subprocess.CompletedProcess, *words: str) -> None:
+    """Bad input's contract: status 2, one line ``spherebody: error: ...`` holding each of
+    ``words``, no traceback."""
+    assert r.returncode == 2, (r.returncode, r.stdout[-500:], r.stderr[-2000:])
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("spherebody: error: "), r.stderr
+    assert "Traceback" not in r.stderr
+    for w in words:
+        assert w in lines[0], lines[0]
+
 
 def corpus_bvh() -> list[Path]:
     """Every BVH take of the corpus: bvh/, and the Bandai-Namco dialect (bandai/: every joint

@@ -3,28 +3,11 @@
 from __future__ import annotations
 
 import json
-import os
-import subprocess
-import sys
-from pathlib import Path
 
 import numpy as np
 
 import spherebody as sb
-
-BIN = Path(sys.executable).parent / "spherebody"
-
-
-def run(*args, cwd=None):
-    return subprocess.run([str(BIN), *map(str, args)], capture_output=True, text=True, cwd=cwd)
-
-
-def one_line_error(r, pattern):
-    assert r.returncode == 2, r.stderr
-    lines = r.stderr.strip().splitlines()
-    assert len(lines) == 1 and pattern in lines[0], r.stderr
-    assert "Traceback" not in r.stderr
-
+from conftest import cli as run, one_line_error
 
 def test_info_prints_the_tree():
     r = run("info")

@@ -5,13 +5,12 @@ from __future__ import annotations
 
 import json
 import struct
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 
 import spherebody as sb
+from conftest import cli as run_cli
 
 SHAPES = ["sphere", "capsule", "ellipsoid", "box", "torus"]
 
@@ -224,10 +223,6 @@ def test_mjcf_and_urdf_load_in_mujoco_with_the_bodys_spheres(tmp_path):
 def test_the_default_body_rebuild_equals_the_committed_model():
     for sex in ("male", "female"):
         assert sb.Body.default(sex=sex, rebuild=True).to_json() == sb.Body.default(sex=sex).to_json()
-
-
-def run_cli(*args):
-    return subprocess.run([sys.executable, "-m", "spherebody.cli", *map(str, args)], capture_output=True, text=True)
 
 
 def test_cli_fit_prints_the_metrics_and_writes_the_spheres(tmp_path):

@@ -17,23 +17,11 @@ import numpy as np
 import pytest
 
 import spherebody as sb
-from conftest import corpus_dir
+from conftest import cli, corpus_dir, one_line_error
 from spherebody._core import check_c3d
 from spherebody._files import read_json, temp_beside
 
 REPRO = corpus_dir().parent / "repro"
-
-
-def cli(*args, timeout=120, cwd=None):
-    return subprocess.run([sys.executable, "-m", "spherebody.cli", *map(str, args)], capture_output=True, text=True, timeout=timeout, cwd=cwd)
-
-
-def one_line_error(r, *words):
-    assert r.returncode == 2, (r.returncode, r.stdout[-500:], r.stderr[-2000:])
-    lines = r.stderr.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("spherebody: error: "), r.stderr
-    for w in words:
-        assert w in lines[0], lines[0]
 
 
 def test_the_repro_folder_is_there():

@@ -5,14 +5,12 @@ from __future__ import annotations
 
 import http.client
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 
 import spherebody as sb
-from conftest import corpus_dir, corpus_takes
+from conftest import cli as run_cli, corpus_dir, corpus_takes
 from spherebody.takes import Take, on_body
 from spherebody.viewer import ViewServer, scene_of, wire
 
@@ -178,10 +176,6 @@ def test_video_of_the_current_view_decodes(server):
     assert len(frames) == 20 and (frames[0].width, frames[0].height) == (320, 240)  # 40 frames at 120 Hz → 60 fps video
     status, data, _ = request(server, "POST", "/api/video", body={"camera": cam, "width": 10000, "height": 10000})
     assert status == 400 and b"pixels" in data
-
-
-def run_cli(*args):
-    return subprocess.run([sys.executable, "-m", "spherebody.cli", *args], capture_output=True, text=True, timeout=120)
 
 
 def test_cli_refuses_a_remote_bind_and_bad_files(tmp_path):
