@@ -161,8 +161,6 @@ def render_video(
         colors = np.concatenate([body_colors, np.broadcast_to(MARKER_COLOR, marker_spheres.shape[:2] + (3,))], axis=1)
         spheres = np.concatenate([spheres, marker_spheres], axis=1)
     background = _Background(over, camera.width, camera.height) if over is not None else None
-    sink = _PngSink(out) if not out.suffix else _Mp4Sink(out, fps, camera.width, camera.height)
-    bar = _progress(progress, len(q), out.name)
     def draw(start: int) -> np.ndarray:
         stop = min(start + CHUNK, len(q))
         options = dict(mode=mode, body=None if markers is not None else body, colors=None if colors is None else colors[start:stop], environment=environment)
@@ -179,7 +177,10 @@ def render_video(
     # The next chunk is drawn (in Rust, without the GIL) while this one is encoded.
     from concurrent.futures import ThreadPoolExecutor
 
-    try:
+    sink = _PngSink(out) if not out.suffix else _Mp4Sink(out, fps, camera.width, camera.height)
+    bar = _progress(False, 0, "")
+    try:  # from the sink's creation on, an interruption removes its temporary file
+        bar = _progress(progress, len(q), out.name)
         with ThreadPoolExecutor(max_workers=1) as pool:
             starts = list(range(0, len(q), CHUNK))
             pending = pool.submit(draw, starts[0]) if starts else None
@@ -235,12 +236,16 @@ class _Mp4Sink:
             raise ValueError(f"video size {width}x{height}: H.264 needs even width and height")
         path.parent.mkdir(parents=True, exist_ok=True)
         self.path, self.tmp = path, temp_beside(path, ".tmp.mp4")
-        self.container = av.open(str(self.tmp), mode="w", format="mp4")
-        self.stream = self.container.add_stream("libx264", rate=Fraction(fps).limit_denominator(1000))
-        self.stream.width, self.stream.height, self.stream.pix_fmt = width, height, "yuv420p"
-        # One encoder thread: the drawing already uses the other cores (measured faster).
-        self.stream.options = {"preset": "superfast", "crf": "20"}
-        self.stream.thread_count = 1
+        try:  # the sink owns its temporary file from here: an interruption now removes it too
+            self.container = av.open(str(self.tmp), mode="w", format="mp4")
+            self.stream = self.container.add_stream("libx264", rate=Fraction(fps).limit_denominator(1000))
+            self.stream.width, self.stream.height, self.stream.pix_fmt = width, height, "yuv420p"
+            # One encoder thread: the drawing already uses the other cores (measured faster).
+            self.stream.options = {"preset": "superfast", "crf": "20"}
+            self.stream.thread_count = 1
+        except BaseException:
+            self.tmp.unlink(missing_ok=True)
+            raise
         self.av = av
 
     def add(self, img: np.ndarray) -> None:
