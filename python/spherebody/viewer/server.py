@@ -47,6 +47,7 @@ class ViewServer:
         self.scene = scene
         self.token = token or secrets.token_urlsafe(24)
         self.lock = threading.Lock()  # one change of the scene at a time
+        # The socket timeout (StreamRequestHandler.timeout): idle and half-sent requests end there.
         handler = type("Handler", (_Handler,), {"server_state": self, "timeout": idle_s})
         self.httpd = _BoundedServer((host, port), handler, max_connections=max_connections)
         self.httpd.daemon_threads = True
@@ -112,7 +113,6 @@ class _BoundedServer(ThreadingHTTPServer):
 class _Handler(BaseHTTPRequestHandler):
     server_state: ViewServer
     protocol_version = "HTTP/1.1"
-    timeout = IDLE_S  # socket timeout: idle and half-sent requests end here
 
     def log_message(self, format, *args):  # quiet: the CLI prints the URL, not each request
         pass
@@ -247,7 +247,8 @@ class _Handler(BaseHTTPRequestHandler):
         self._send(HTTPStatus.OK, data, "application/octet-stream")
 
     def _video_job(self, body: dict) -> dict:
-        """What a video of the current view draws, checked and copied under the scene's lock."""
+        """What a video of the current view draws (``render_video``'s arguments), checked and
+        copied under the scene's lock."""
         from .._core import Camera
 
         scene = self.server_state.scene
@@ -275,10 +276,7 @@ class _Handler(BaseHTTPRequestHandler):
 
         with tempfile.TemporaryDirectory() as tmp:
             out = Path(tmp) / "view.mp4"
-            render_video(
-                job["body"], job["rotations"], job["frame_time_s"], out, translations=job["translations"], camera=job["camera"],
-                mode=job["mode"], environment=job["environment"], progress=False, template=job["template"],
-            )
+            render_video(out=out, progress=False, **job)
             data = out.read_bytes()
         self._send(HTTPStatus.OK, data, "video/mp4", {"Content-Disposition": 'attachment; filename="spherebody.mp4"'})
 
