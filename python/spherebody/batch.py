@@ -317,8 +317,13 @@ def run(paths: Sequence[str | os.PathLike] | Iterable[str], *, out: str | os.Pat
     "bytes" or "auto" (bytes when the cluster is not local). A script that starts the local
     cluster must do so under ``if __name__ == "__main__":`` (its workers are spawned processes
     that import the script)."""
+    return run_takes(find_takes(paths), out=out, client=client, options=options, workers=workers, progress=progress, send=send)
+
+
+def run_takes(sources: list[Source], *, out: str | os.PathLike | None = None, client=None, options: Options | None = None,
+              workers: int | None = None, progress: bool = False, send: str = "auto"):
+    """:func:`run` for takes already found (:func:`find_takes`)."""
     options = options or Options()
-    sources = find_takes(paths)
     for s in sources:
         s.digest = content_hash(s, options)
     folder = Path(out) if out is not None else Path(tempfile.mkdtemp(prefix="spherebody-batch-"))

@@ -27,7 +27,8 @@ def cmd_batch(args: argparse.Namespace) -> int:
         raise UsageError(f"batch needs Dask and pyarrow: pip install 'spherebody[batch]' ({e})") from None
     from .. import batch
 
-    if not batch.find_takes(args.inputs):
+    takes = batch.find_takes(args.inputs)
+    if not takes:
         raise UsageError(f"no takes found in {' '.join(args.inputs)} (expected {', '.join(batch.TAKE_SUFFIXES)} files)")
     out = Path(args.output)
     if out.exists() and not out.is_dir():
@@ -43,7 +44,7 @@ def cmd_batch(args: argparse.Namespace) -> int:
         except (OSError, TimeoutError) as e:
             raise UsageError(f"--scheduler {args.scheduler}: cannot connect ({e})") from None
     try:
-        table = batch.run(args.inputs, out=out, client=client, options=options, workers=args.workers, progress=True, send=args.send)
+        table = batch.run_takes(takes, out=out, client=client, options=options, workers=args.workers, progress=True, send=args.send)
     finally:
         if client is not None:
             client.close()
